@@ -9,7 +9,10 @@
 //   integrate_adaptive) on the identical right-hand side (the same field and
 //   force code), its tolerance chosen so that its final error is no better
 //   than keeler's.
-// Counters: us_per_particle_orbit (wall time per particle per orbit of a
+// Counters: lanes_busy (keeler only: the share of the vector lanes' right-hand
+// sides that a particle's step needed; the rest are lanes waiting for the
+// other lanes of their group to decide their step, or idle at the end),
+// us_per_particle_orbit (wall time per particle per orbit of a
 // 140 au particle, 1092 yr as in ANCHORS.md... here the orbit of each
 // particle about G M (1 - beta)), rhs_per_orbit, final_rel_error (position
 // error at 10^4 yr against a keeler run at eps = 1e-14, relative to r).
@@ -81,6 +84,7 @@ void BM_bulirsch_stoer_orbit(benchmark::State& st) {
   st.counters["us_per_particle_orbit"] = ns * 1e-3 / double(st.iterations()) / orbits;
   st.counters["rhs_per_orbit"] = double(stats.rhs) / orbits;
   st.counters["final_rel_error"] = final_error(b);
+  st.counters["lanes_busy"] = double(stats.rhs) / double(stats.lane_evaluations);
 }
 BENCHMARK(BM_bulirsch_stoer_orbit)->Arg(8)->Arg(10)->Arg(12)->Unit(benchmark::kMillisecond);
 
@@ -107,9 +111,9 @@ struct odeint_rhs {
 
 void BM_odeint_bulirsch_stoer_orbit(benchmark::State& st) {
   namespace odeint = boost::numeric::odeint;
-  // Tolerance: odeint's error control is looser than keeler's at equal eps
-  // (ANCHORS.md: 7e-6 final error at eps 1e-8), so it runs tighter; chosen
-  // (1e-10 rel, 1e-10 abs) so that its final error is not better than keeler's.
+  // Tolerance (relative and absolute) = Arg * 1e-12, from 1e-8 to 1e-12:
+  // compare each keeler row with the odeint row whose final error is no
+  // better than keeler's (odeint's control is looser at equal eps).
   const double tol = double(st.range(0)) * 1e-12;
   const auto sys = system_();
   const auto b0 = start();
@@ -131,6 +135,6 @@ void BM_odeint_bulirsch_stoer_orbit(benchmark::State& st) {
   st.counters["rhs_per_orbit"] = double(rhs) / orbits;
   st.counters["final_rel_error"] = final_error(b);
 }
-BENCHMARK(BM_odeint_bulirsch_stoer_orbit)->Arg(10000)->Arg(1000)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_odeint_bulirsch_stoer_orbit)->Arg(10000)->Arg(1000)->Arg(100)->Arg(10)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

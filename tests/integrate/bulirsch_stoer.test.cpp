@@ -213,3 +213,63 @@ TEST_CASE("radiation in the Wisdom-Holman map against Bulirsch-Stoer", "[bulirsc
   CHECK(d1 < 1e-2);
   CHECK(d1 / d2 == Approx(4).epsilon(0.3));
 }
+
+TEST_CASE("Bulirsch-Stoer lanes: a particle's result does not depend on its companions", "[bulirsch_stoer]") {
+  // Particles run eight to a vector (bulirsch_stoer::lanes), each with its
+  // own step; a particle integrated alone, or as one of 17 (two full groups
+  // and a ragged one, lanes refilled as particles finish at different
+  // times), must come out bitwise the same.
+  const auto all = anchors::particles(17, 21);
+  keeler::bulirsch_stoer<double, keeler::radiation_force<>, keeler::no_removal> bs(
+      keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
+      keeler::radiation_force<>(0.2));
+  auto together = all;
+  const auto st = bs.integrate(together, 0, 3000);
+  CHECK(st.lane_evaluations >= st.rhs);
+  WARN("17 grains: " << st.rhs << " right-hand sides in " << st.lane_evaluations << " lane evaluations ("
+       << 100.0 * double(st.rhs) / double(st.lane_evaluations) << "% of lanes busy)");
+  for (std::size_t i : {std::size_t(0), std::size_t(8), std::size_t(16)}) {
+    keeler::particle_batch<> one;
+    one.push_back(all.id(i), all.state(i));
+    bs.integrate(one, 0, 3000);
+    CHECK(one.position(0) == together.position(i));
+    CHECK(one.velocity(0) == together.velocity(i));
+  }
+}
+
+namespace {
+// Radiation that does not declare star_only: evaluated lane by lane with the
+// full field at each lane's time.
+struct radiation_any_field {
+  static constexpr bool velocity_dependent = true;
+  keeler::radiation_force<> rad;
+  void add_acceleration(const keeler::body_field<>& f, const keeler::particle_view<>& p,
+                        const keeler::acceleration_view<>& a) const {
+    rad.add_acceleration(f, p, a);
+  }
+};
+}  // namespace
+
+TEST_CASE("Bulirsch-Stoer: a policy that reads the planets takes the lane-by-lane path", "[bulirsch_stoer]") {
+  STATIC_REQUIRE(keeler::star_only_v<keeler::radiation_force<>>);
+  STATIC_REQUIRE_FALSE(keeler::star_only_v<radiation_any_field>);
+  STATIC_REQUIRE_FALSE(keeler::star_only_v<keeler::point_mass_gravity>);
+  STATIC_REQUIRE(keeler::star_only_v<keeler::force_sum<keeler::radiation_force<>>>);
+  STATIC_REQUIRE_FALSE(keeler::star_only_v<keeler::force_sum<keeler::radiation_force<>, radiation_any_field>>);
+  // The same force through both paths: the same orbits to round-off (the
+  // one-particle call may fuse multiply-adds differently from the vector
+  // call, and the step sequence then follows the error estimate's last bits).
+  const auto pl = anchors::planet();
+  keeler::fixed_orbit_planets<> sys(anchors::gm_star(), {{anchors::gm_planet(), pl}});
+  keeler::bulirsch_stoer_options<> o;
+  o.eps_rel = 1e-12;
+  keeler::bulirsch_stoer<double, keeler::radiation_force<>, keeler::no_removal> fast(sys, keeler::radiation_force<>(0.1), {}, o);
+  keeler::bulirsch_stoer<double, radiation_any_field, keeler::no_removal> general(
+      sys, radiation_any_field{keeler::radiation_force<>(0.1)}, {}, o);
+  const cartesian_state<> s{{128, 3, 1}, {0.1, 0.8, 0.01}};
+  CHECK(keeler_test::rel_err(fast.acceleration(17.0, s), general.acceleration(17.0, s)) < 1e-15);
+  auto a = anchors::particles(9, 3), b = a;
+  fast.integrate(a, 0, 2000);
+  general.integrate(b, 0, 2000);
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK(keeler_test::rel_err(a.position(i), b.position(i)) < 1e-10);
+}

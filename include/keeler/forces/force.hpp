@@ -8,12 +8,21 @@
 //   | expression                                   | meaning                                  |
 //   |----------------------------------------------|------------------------------------------|
 //   | F::velocity_dependent                        | constexpr bool: reads the velocities     |
+//   | F::star_only (optional)                      | constexpr bool: reads only body 0         |
 //   | f.add_acceleration(field, particles, accel)  | accel[i] += a(particle i) for all i      |
 //
 // with field a body_field<T>, particles a particle_view<T> and accel an
 // acceleration_view<T>. Policies compose with force_sum<F...>, which is itself
 // a policy (velocity_dependent if any term is). Integrators are templated on
 // a policy and know nothing about planets or radiation by name.
+//
+// A policy with star_only = true reads nothing of the field but body 0 (the
+// star: its position, velocity and GM): not the time, the other bodies or the
+// frame's acceleration. Such a policy can be evaluated for particles that are
+// each at their own time in one call (the lanes of the Bulirsch-Stoer
+// integrator), with a field holding the star alone; a policy without the
+// member is assumed to read everything and is evaluated one particle at a
+// time there.
 #pragma once
 
 #include <keeler/core/config.hpp>
@@ -97,6 +106,10 @@ struct acceleration_view {
   std::size_t n;
 };
 
+/// Whether policy F declares that it reads only the star (see the header).
+template <class F>
+inline constexpr bool star_only_v = requires { requires F::star_only; };
+
 /// The sum of force policies, itself a policy.
 ///
 ///   keeler::force_sum<keeler::point_mass_gravity, my_drag> f{{}, my_drag{0.1}};
@@ -110,6 +123,7 @@ struct force_sum {
       : terms(std::move(fs)...) {}
 
   static constexpr bool velocity_dependent = (Forces::velocity_dependent || ...);
+  static constexpr bool star_only = (star_only_v<Forces> && ...);
 
   template <class T>
   void add_acceleration(const body_field<T>& field, const particle_view<T>& p,

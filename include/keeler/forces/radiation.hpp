@@ -53,6 +53,7 @@ void add_radiation(std::size_t n, const T* __restrict x, const T* __restrict y,
 template <class T = double>
 struct radiation_force {
   static constexpr bool velocity_dependent = true;
+  static constexpr bool star_only = true;  ///< reads body 0 only
   T beta = T(0);
   T c = constants::c_v<T>;  ///< speed of light, au/yr
   bool pr_drag = true;
