@@ -5,6 +5,7 @@
 //
 // BM_bulirsch_stoer_orbit/k:      keeler's integrator at eps = 10^-k (k = 8 is
 //   the setting; 10 and 12 for comparisons at equal final error).
+// BM_bulirsch_stoer_threads/n:    eps = 1e-12 on n threads.
 // BM_odeint_bulirsch_stoer_orbit: Boost.Odeint's bulirsch_stoer (controlled,
 //   integrate_adaptive) on the identical right-hand side (the same field and
 //   force code), its tolerance chosen so that its final error is no better
@@ -69,9 +70,10 @@ double final_error(const keeler::particle_batch<>& b) {
   return worst;
 }
 
-void BM_bulirsch_stoer_orbit(benchmark::State& st) {
+void run_keeler(benchmark::State& st, double eps, unsigned threads) {
   keeler::bulirsch_stoer_options<> o;
-  o.eps_rel = std::pow(10.0, -double(st.range(0)));  // Arg 8: the eps = 1e-8
+  o.eps_rel = eps;
+  o.threads = threads;
   bs_t bs(system_(), keeler::radiation_force<>(beta), {}, o);
   const auto b0 = start();
   keeler::particle_batch<> b;
@@ -86,7 +88,16 @@ void BM_bulirsch_stoer_orbit(benchmark::State& st) {
   st.counters["final_rel_error"] = final_error(b);
   st.counters["lanes_busy"] = double(stats.rhs) / double(stats.lane_evaluations);
 }
+
+void BM_bulirsch_stoer_orbit(benchmark::State& st) {
+  run_keeler(st, std::pow(10.0, -double(st.range(0))), 1);  // Arg 8: the eps = 1e-8
+}
 BENCHMARK(BM_bulirsch_stoer_orbit)->Arg(8)->Arg(10)->Arg(12)->Unit(benchmark::kMillisecond);
+
+// The same at eps = 1e-12 on 1 and 2 threads (32 grains per thread; the
+// ratio of the two us_per_particle_orbit is the speed-up).
+void BM_bulirsch_stoer_threads(benchmark::State& st) { run_keeler(st, 1e-12, unsigned(st.range(0))); }
+BENCHMARK(BM_bulirsch_stoer_threads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Odeint on the same right-hand side: state (r, v), field from the same
 // fixed_orbit_planets, forces from the same policies.
