@@ -1,8 +1,27 @@
 #!/usr/bin/env bash
-# The main job: for now the Kepler-orbit example (a Fomalhaut b-like planet
-# propagated with keeler's Kepler drift and checked against the analytic
-# orbit). Arguments go to the program.
+# The main job: the Fomalhaut example, Chiang et al. (2009) Steps 1-4 for the
+# paper's five planet masses (about 10 minutes on 2 cores), then its figures.
+#
+#   bash scripts/run.sh                 # the paper: 10^4 parents, 10^8 yr, all models
+#   bash scripts/run.sh --preset quick  # a one-minute check of the pipeline
+#
+# Arguments go to the program (examples/fomalhaut/main.cpp lists them).
+# Output in fomalhaut_out/<preset>/ (report.md, summary.csv, per model
+# profiles.csv and .npy states, figures/); finished work is kept there and a
+# rerun goes on from it.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$root/scripts/build.sh" --target kepler_orbit
-"$root/build/examples/kepler_orbit" "$@"
+bash "$root/scripts/deps.sh" plots
+bash "$root/scripts/build.sh" --target fomalhaut
+preset=paper
+args=("$@")
+for ((i = 0; i < ${#args[@]}; i++)); do
+  if [[ "${args[$i]}" == "--preset" && $((i + 1)) -lt ${#args[@]} ]]; then preset="${args[$((i + 1))]}"; fi
+done
+out="fomalhaut_out/$preset"
+for ((i = 0; i < ${#args[@]}; i++)); do
+  if [[ "${args[$i]}" == "--out" && $((i + 1)) -lt ${#args[@]} ]]; then out="${args[$((i + 1))]}"; fi
+done
+"$root/build/examples/fomalhaut" "$@"
+/usr/bin/python3 "$root/examples/fomalhaut/plots.py" "$out"
+cat "$out/report.md"

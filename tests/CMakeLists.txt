@@ -28,9 +28,10 @@ add_executable(keeler_tests
   disk/optical_depth.test.cpp
   io/npy.test.cpp
   io/csv.test.cpp
-  keeler.test.cpp)
+  keeler.test.cpp
+  examples/fomalhaut.test.cpp)
 target_link_libraries(keeler_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
-target_include_directories(keeler_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(keeler_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
 target_compile_definitions(keeler_tests PRIVATE
   KEELER_PROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
   KEELER_PROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR}

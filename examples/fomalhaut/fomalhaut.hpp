@@ -1,0 +1,315 @@
+// examples/fomalhaut/fomalhaut.hpp — the procedure of Chiang et al. (2009),
+// "Fomalhaut's debris disk and planet", Section 3.1, Steps 1-4, on keeler.
+//
+//  Step 1 (sec. 3.1.1): 10^4 test particles with a uniform in 120-140 au
+//    (125-140 for 0.1 M_J), e = the Laplace-Lagrange forced value (eq. ll),
+//    i uniform in [0, 0.025] rad, varpi = 0, Omega and M uniform, around a
+//    2.3 Msun star with one planet on its ellipse (varpi_pl = 0, starting at
+//    periastron), integrated for 10^8 yr with the Wisdom-Holman map at
+//    dt = 15000 d; removed inside the planet's Hill sphere or beyond 1000 au.
+//  Step 2 (sec. 3.1.2): each survivor releases a grain with its position and
+//    velocity, for beta = 0, 0.00625, ..., 0.4; grains integrated with
+//    radiation pressure and PR drag (Bulirsch-Stoer, eps = 1e-8) for
+//    t_col = 10^5 yr; removed inside the Hill sphere or beyond 10^4 au.
+//  Step 3 (sec. 3.1.3): each grain's orbit (elements about G M (1 - beta))
+//    as a wire of 1000 segments on the eccentric grid (e = 0.11, a = 100-220
+//    au in 0.5 au steps): N_beta(a); tau from eq. linearcombo.
+//  Step 4 (sec. 3.1.4): the half-maximum radius of tau against K05's
+//    a_inner = 133 au, the edge's sharpness, the chaotic-zone coefficient.
+//
+// Step 1 runs in chunks (default 10^6 yr). Every chunk starts from the state
+// written at the end of the previous one, whether or not the run was
+// interrupted, so a resumed run is bitwise the same as an uninterrupted one
+// and a long run never loses more than the chunk in progress.
+#pragma once
+
+#include <keeler/keeler.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fomalhaut {
+
+namespace fs = std::filesystem;
+
+/// One of the paper's five mass models, with its Table 1 row.
+struct model {
+  double m_pl_mj;       ///< planet mass (M_J)
+  double a_pl;          ///< planet semimajor axis (au), Table 1
+  double e_pl_table;    ///< planet eccentricity, Table 1
+  double a_min;         ///< parents' initial a from a_min to 140 au
+  int survivors_paper;  ///< N_tp(t = 10^8 yr), Table 1
+  std::array<int, 8> grains_paper;  ///< N_tp after t_col per beta, Table 1
+};
+
+/// Table 1 of Chiang et al. (2009).
+inline const std::array<model, 5>& paper_models() {
+  static const std::array<model, 5> m{{
+      {0.1, 120.0, 0.115, 125.0, 5798, {5798, 5796, 5798, 5798, 5798, 5798, 5798, 5727}},
+      {0.3, 115.5, 0.118, 120.0, 4471, {4471, 4467, 4471, 4471, 4471, 4471, 4470, 4421}},
+      {1.0, 109.0, 0.123, 120.0, 4191, {4191, 4191, 4191, 4191, 4191, 4191, 4191, 4187}},
+      {3.0, 101.5, 0.130, 120.0, 4466, {4466, 4456, 4454, 4465, 4465, 4466, 4466, 4456}},
+      {10.0, 94.0, 0.138, 120.0, 1548, {1548, 1546, 1539, 1433, 1033, 1460, 1528, 1548}},
+  }};
+  return m;
+}
+
+/// The paper's beta values (Step 2).
+inline constexpr std::array<double, 8> betas = {0, 0.00625, 0.0125, 0.025, 0.05, 0.1, 0.2, 0.4};
+
+/// Everything a run needs besides the model (defaults: the paper's).
+struct settings {
+  double m_star = 2.3;                ///< Msun
+  std::size_t particles = 10000;      ///< N_tp(t = 0)
+  double a_max = 140.0;               ///< au
+  double i_max = 0.025;               ///< rad
+  double dt = 15000.0 * keeler::constants::day;  ///< yr
+  double t_age = 1e8;                 ///< yr
+  double chunk = 1e6;                 ///< yr per Step 1 chunk (checkpoint)
+  double r_max_parents = 1000.0;      ///< au
+  double t_col = 1e5;                 ///< yr
+  double eps = 1e-8;                  ///< Bulirsch-Stoer accuracy (swift_bs's eps)
+  double r_max_grains = 1e4;          ///< au
+  double e_grid = 0.11, grid_a0 = 100.0, grid_a1 = 220.0, grid_da = 0.5;
+  std::size_t segments = 1000;
+  double q = 3.5;                     ///< Dohnanyi size index
+  double a_inner_k05 = 133.0;         ///< au
+  unsigned threads = 1;
+  std::uint64_t seed = 2009;
+  bool use_table_e_pl = true;         ///< false: e_pl from eq. (ll) at 140.7 au, e = 0.11
+};
+
+inline double gm_star(const settings& s) { return keeler::constants::G * s.m_star; }
+inline double gm_planet(const model& m) {
+  return keeler::constants::G * m.m_pl_mj * keeler::constants::jupiter_mass;
+}
+
+/// e_pl for which eq. (ll) gives e_forced = 0.11 at a = 140.7 au (the
+/// paper's stated rule; it gives values ~2% above Table 1, docs/secular.md).
+inline double e_pl_from_rule(const model& m) {
+  return keeler::planet_eccentricity_for_forced(m.a_pl, 0.11, 140.7);
+}
+inline double e_pl(const model& m, const settings& s) {
+  return s.use_table_e_pl ? m.e_pl_table : e_pl_from_rule(m);
+}
+
+/// The planet at periastron, varpi_pl = 0, in the x-y plane (sec. 3.1.1).
+inline keeler::cartesian_state<> planet_start(const model& m, const settings& s) {
+  return keeler::state_from_elements(keeler::orbital_elements<>{m.a_pl, e_pl(m, s), 0, 0, 0, 0},
+                                     gm_star(s) + gm_planet(m));
+}
+
+/// Step 1's initial test particles (sec. 3.1.1), ids 0..N-1, heliocentric.
+/// Returns also each particle's initial inclination (for the inclination
+/// check of sec. 3.3.4).
+inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
+                                              std::vector<double>* inclinations = nullptr) {
+  constexpr double two_pi = 2 * std::numbers::pi;
+  std::mt19937_64 rng(s.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  keeler::particle_batch<> b;
+  b.reserve(s.particles);
+  if (inclinations) inclinations->assign(s.particles, 0.0);
+  const double ep = e_pl(m, s);
+  for (std::size_t k = 0; k < s.particles; ++k) {
+    const double a = m.a_min + (s.a_max - m.a_min) * u01(rng);
+    const double inc = s.i_max * u01(rng);
+    const double Omega = two_pi * u01(rng);
+    const double M = two_pi * u01(rng);
+    const double e = keeler::forced_eccentricity(m.a_pl, ep, a);
+    const double omega = Omega > 0 ? two_pi - Omega : 0.0;  // varpi = Omega + omega = 0 (mod 2 pi)
+    const auto el = keeler::orbital_elements<>::from_mean_anomaly(a, e, inc, Omega, omega, M);
+    b.push_back(std::int64_t(k), keeler::state_from_elements(el, gm_star(s)));
+    if (inclinations) (*inclinations)[k] = inc;
+  }
+  return b;
+}
+
+// ---- files -----------------------------------------------------------------
+
+/// Rows (id, x, y, z, vx, vy, vz).
+inline void write_batch(const fs::path& path, const keeler::particle_batch<>& b) {
+  std::vector<double> rows(b.size() * 7);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double r[7] = {double(b.id(i)), b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]};
+    for (int q = 0; q < 7; ++q) rows[i * 7 + std::size_t(q)] = r[q];
+  }
+  const fs::path tmp = path.string() + ".tmp";
+  keeler::write_npy(tmp.string(), rows, {b.size(), 7});
+  fs::rename(tmp, path);  // atomic: a crash leaves the old file or the new one
+}
+
+inline keeler::particle_batch<> read_batch(const fs::path& path) {
+  const auto a = keeler::read_npy<double>(path.string());
+  if (a.shape.size() != 2 || a.shape[1] != 7)
+    throw keeler::file_error("'" + path.string() + "': expected rows of (id, x, y, z, vx, vy, vz)");
+  keeler::particle_batch<> b;
+  for (std::size_t i = 0; i < a.shape[0]; ++i) {
+    const double* r = &a.data[i * 7];
+    b.push_back(std::int64_t(r[0]), keeler::cartesian_state<>{{r[1], r[2], r[3]}, {r[4], r[5], r[6]}});
+  }
+  return b;
+}
+
+// ---- Step 1 ----------------------------------------------------------------
+
+struct step1_result {
+  keeler::particle_batch<> survivors;       ///< heliocentric at t_age
+  keeler::cartesian_state<> planet;         ///< heliocentric at t_age
+  std::vector<keeler::removal_record<>> removals;
+  double t = 0;                              ///< time reached (t_age)
+  std::size_t chunks_run = 0;                ///< chunks computed by this call (0: all from files)
+};
+
+/// What a Step 1 checkpoint must agree with to be continued.
+inline std::vector<double> fingerprint(const model& m, const settings& s) {
+  return {double(s.particles), double(s.seed), e_pl(m, s), m.a_pl, m.m_pl_mj, s.dt, s.chunk};
+}
+
+/// Step 1 with checkpoints in dir: after each chunk, dir holds
+/// step1_particles.npy, step1_planet.npy (t, steps, x, y, z, vx, vy, vz, then the
+/// settings' fingerprint) and
+/// step1_removals.csv; a call finds them and goes on from there.
+/// max_chunks limits the chunks this call computes (for tests: an
+/// interrupted run).
+inline step1_result run_step1(const model& m, const settings& s, const fs::path& dir,
+                              std::size_t max_chunks = std::size_t(-1)) {
+  fs::create_directories(dir);
+  const fs::path fp = dir / "step1_particles.npy", fpl = dir / "step1_planet.npy",
+                 frm = dir / "step1_removals.csv";
+  const std::uint64_t total_steps = std::uint64_t(std::llround(s.t_age / s.dt));
+  const std::uint64_t chunk_steps = std::max<std::uint64_t>(1, std::uint64_t(std::llround(s.chunk / s.dt)));
+  step1_result r;
+  std::uint64_t done = 0;
+  if (fs::exists(fp) && fs::exists(fpl)) {
+    r.survivors = read_batch(fp);
+    const auto pl = keeler::read_npy<double>(fpl.string());
+    const std::vector<double> want = fingerprint(m, s);
+    if (pl.data.size() != 8 + want.size() || !std::equal(want.begin(), want.end(), pl.data.begin() + 8))
+      throw keeler::invalid_input("fomalhaut: the Step 1 checkpoint in '" + dir.string() +
+                                  "' was made with other settings (particles, seed, e_pl, dt or chunk): "
+                                  "remove it or choose another output directory");
+    done = std::uint64_t(pl.data[1]);
+    r.planet = {{pl.data[2], pl.data[3], pl.data[4]}, {pl.data[5], pl.data[6], pl.data[7]}};
+    if (fs::exists(frm)) {
+      const auto t = keeler::read_csv(frm.string());
+      for (std::size_t i = 0; i < t.column("id").size(); ++i) {
+        keeler::removal_record<> rec;
+        rec.id = std::int64_t(t.column("id")[i]);
+        rec.t = t.column("t")[i];
+        rec.cause = keeler::removal_cause(int(t.column("cause")[i]));
+        rec.body = std::int32_t(t.column("body")[i]);
+        rec.heliocentric = {{t.column("x")[i], t.column("y")[i], t.column("z")[i]},
+                            {t.column("vx")[i], t.column("vy")[i], t.column("vz")[i]}};
+        r.removals.push_back(rec);
+      }
+    }
+  } else {
+    r.survivors = parents_start(m, s);
+    r.planet = planet_start(m, s);
+  }
+  keeler::wisdom_holman_options o;
+  o.threads = s.threads;
+  while (done < total_steps && r.chunks_run < max_chunks) {
+    const std::uint64_t n = std::min(chunk_steps, total_steps - done);
+    keeler::wisdom_holman<> wh(gm_star(s), {{gm_planet(m), r.planet}}, r.survivors, s.dt,
+                               keeler::wh_default_removal(s.r_max_parents), {}, o);
+    wh.step(n);
+    const double t0 = double(done) * s.dt;
+    for (auto rec : wh.removals()) {
+      rec.t += t0;
+      r.removals.push_back(rec);
+    }
+    r.survivors = wh.particles_heliocentric();
+    r.planet = wh.planets_heliocentric()[0];
+    done += n;
+    ++r.chunks_run;
+    // The checkpoint: removals first, then the particles, then the planet
+    // file whose step count marks the checkpoint complete.
+    keeler::csv_table t;
+    t.names = {"id", "t", "cause", "body", "x", "y", "z", "vx", "vy", "vz"};
+    t.columns.assign(t.names.size(), {});
+    for (const auto& rec : r.removals) {
+      const double row[10] = {double(rec.id), rec.t, double(int(rec.cause)), double(rec.body),
+                              rec.heliocentric.r.x(), rec.heliocentric.r.y(), rec.heliocentric.r.z(),
+                              rec.heliocentric.v.x(), rec.heliocentric.v.y(), rec.heliocentric.v.z()};
+      for (int q = 0; q < 10; ++q) t.columns[std::size_t(q)].push_back(row[q]);
+    }
+    keeler::write_csv(frm.string() + ".tmp", t);
+    fs::rename(frm.string() + ".tmp", frm);
+    write_batch(fp, r.survivors);
+    std::vector<double> pl = {double(done) * s.dt, double(done), r.planet.r.x(), r.planet.r.y(),
+                              r.planet.r.z(),          r.planet.v.x(), r.planet.v.y(), r.planet.v.z()};
+    for (double v : fingerprint(m, s)) pl.push_back(v);
+    keeler::write_npy(fpl.string() + ".tmp", pl, {pl.size()});
+    fs::rename(fpl.string() + ".tmp", fpl);
+  }
+  r.t = double(done) * s.dt;
+  return r;
+}
+
+// ---- Step 2 ----------------------------------------------------------------
+
+/// Grains released from the parents with their positions and velocities,
+/// integrated for t_col with radiation pressure and PR drag (beta) and the
+/// planet on its fixed orbit from its state at release.
+inline keeler::particle_batch<> run_step2(const model& m, const settings& s,
+                                          const keeler::particle_batch<>& parents,
+                                          const keeler::cartesian_state<>& planet, double beta,
+                                          std::vector<keeler::removal_record<>>* removed = nullptr) {
+  keeler::bulirsch_stoer_options<> o;
+  o.eps_rel = s.eps;
+  o.threads = s.threads;
+  keeler::bulirsch_stoer<double, keeler::radiation_force<>> bs(
+      keeler::fixed_orbit_planets<>(gm_star(s), {{gm_planet(m), planet}}), keeler::radiation_force<>(beta),
+      keeler::wh_default_removal(s.r_max_grains), o);
+  auto grains = parents;
+  bs.integrate(grains, 0.0, s.t_col);
+  if (removed) *removed = bs.removals();
+  return grains;
+}
+
+// ---- Steps 3 and 4 ---------------------------------------------------------
+
+inline keeler::eccentric_grid<> grid(const settings& s) {
+  return keeler::eccentric_grid<>(s.e_grid, 0.0, s.grid_a0, s.grid_a1, s.grid_da);
+}
+
+/// N_beta(a): the grains' wires (elements about G M (1 - beta)) binned on the
+/// eccentric grid, per unit area (sec. 3.1.3).
+inline std::vector<double> surface_density(const settings& s, const keeler::particle_batch<>& grains,
+                                           double beta) {
+  keeler::wire_binner<> wb(grid(s), s.segments);
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    wb.add(keeler::grain_elements(grains.state(i), beta, gm_star(s)));
+  return wb.surface_density();
+}
+
+/// What Step 4 compares, per model.
+struct edge_measures {
+  keeler::profile_measures<> tau;  ///< peak, a_half, delta
+  double coefficient = 0;           ///< (a_half - a_pl) / (mu^(2/7) a_pl), eq. (mine)
+  double hill_separation = 0;       ///< (a_half - a_pl) / R_H, R_H = (mu/3)^(1/3) a_pl
+  double apocentre = 0;             ///< a_pl (1 + e_pl)
+};
+
+inline edge_measures measure_edge(const model& m, const settings& s, const std::vector<double>& tau) {
+  edge_measures e;
+  e.tau = keeler::measure_profile(grid(s), tau);
+  const double mu = m.m_pl_mj * keeler::constants::jupiter_mass / s.m_star;
+  e.coefficient = (e.tau.a_half - m.a_pl) / (std::pow(mu, 2.0 / 7.0) * m.a_pl);
+  e.hill_separation = (e.tau.a_half - m.a_pl) / (std::cbrt(mu / 3) * m.a_pl);
+  e.apocentre = m.a_pl * (1 + e_pl(m, s));
+  return e;
+}
+
+}  // namespace fomalhaut

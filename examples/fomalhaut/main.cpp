@@ -1,0 +1,269 @@
+// The Fomalhaut example: Chiang et al. (2009), Section 3.1, Steps 1-4, for
+// the paper's five planet masses (fomalhaut.hpp has the procedure).
+//
+//   fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]
+//             [--threads N] [--particles N] [--t-age YR] [--t-col YR]
+//             [--chunk YR] [--seed N] [--e-pl table|rule]
+//
+// paper (default): 10^4 parents over 10^8 yr, grains over 10^5 yr, all five
+// models. quick: the 1 M_J model with 2000 parents over 10^6 yr and grains
+// over 10^4 yr, a minute's check of the pipeline (its numbers are not the
+// paper's: 10^6 yr does not clear the chaotic zone). Finished work is kept in
+// DIR (default fomalhaut_out/<preset>): Step 1 checkpoints every chunk, each
+// beta's grains when done; a rerun goes on from there. Outputs per model
+// (DIR/M<mass>): parents.npy and grains_beta<b>.npy (rows id, x, y, z, vx,
+// vy, vz, heliocentric au, au/yr), profiles.csv (a, N_beta per beta, tau,
+// K05); for all models DIR/summary.csv and DIR/report.md (ours beside Table
+// 1 and the paper's text). plots.py draws the figures from them.
+#include "fomalhaut.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+namespace {
+
+using namespace fomalhaut;
+
+struct options {
+  std::string preset = "paper";
+  std::vector<double> masses;
+  fs::path out;
+  settings s;
+};
+
+std::vector<double> parse_list(const std::string& v) {
+  std::vector<double> out;
+  std::stringstream ss(v);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(std::stod(item));
+  return out;
+}
+
+options parse(int argc, char** argv) {
+  options o;
+  std::map<std::string, std::string> kv;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k == "--help" || k == "-h") {
+      std::cout << "usage: fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]\n"
+                   "                 [--threads N] [--particles N] [--t-age YR] [--t-col YR]\n"
+                   "                 [--chunk YR] [--seed N] [--e-pl table|rule]\n";
+      std::exit(0);
+    }
+    if (k.rfind("--", 0) != 0 || i + 1 >= argc)
+      throw keeler::invalid_input("fomalhaut: argument '" + k + "' must be an option followed by a value");
+    kv[k] = argv[++i];
+  }
+  o.preset = kv.count("--preset") ? kv["--preset"] : "paper";
+  if (o.preset == "paper") {
+    o.masses = {0.1, 0.3, 1, 3, 10};
+  } else if (o.preset == "quick") {
+    o.masses = {1};
+    o.s.particles = 2000;
+    o.s.t_age = 1e6;
+    o.s.chunk = 2.5e5;
+    o.s.t_col = 1e4;
+  } else {
+    throw keeler::invalid_input("fomalhaut: --preset = " + o.preset + " must be paper or quick");
+  }
+  o.s.threads = std::max(1u, std::thread::hardware_concurrency());
+  for (const auto& [k, v] : kv) {
+    if (k == "--preset") continue;
+    else if (k == "--models") o.masses = parse_list(v);
+    else if (k == "--out") o.out = v;
+    else if (k == "--threads") o.s.threads = unsigned(std::stoul(v));
+    else if (k == "--particles") o.s.particles = std::stoul(v);
+    else if (k == "--t-age") o.s.t_age = std::stod(v);
+    else if (k == "--t-col") o.s.t_col = std::stod(v);
+    else if (k == "--chunk") o.s.chunk = std::stod(v);
+    else if (k == "--seed") o.s.seed = std::stoull(v);
+    else if (k == "--e-pl") {
+      if (v != "table" && v != "rule") throw keeler::invalid_input("fomalhaut: --e-pl = " + v + " must be table or rule");
+      o.s.use_table_e_pl = v == "table";
+    } else {
+      throw keeler::invalid_input("fomalhaut: unknown option " + k);
+    }
+  }
+  if (o.out.empty()) o.out = fs::path("fomalhaut_out") / o.preset;
+  for (double m : o.masses) {
+    bool known = false;
+    for (const auto& pm : paper_models()) known |= pm.m_pl_mj == m;
+    if (!known)
+      throw keeler::invalid_input("fomalhaut: --models value " + std::to_string(m) +
+                                  " must be one of the paper's masses 0.1, 0.3, 1, 3, 10 (M_J)");
+  }
+  if (o.s.particles < 1) throw keeler::invalid_input("fomalhaut: --particles must be >= 1");
+  return o;
+}
+
+std::string fmt(double v, const char* f = "%.4g") {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct model_result {
+  model m;
+  double e_pl_used = 0, e_pl_rule = 0;
+  std::size_t survivors = 0;
+  std::array<std::size_t, 8> grains{};
+  edge_measures edge;
+  double inclination_raised = 0;  // fraction of parents with i - i0 > 0.0025
+  double t_step1 = 0, t_step2 = 0;
+};
+
+model_result run_model(const model& m, const settings& s, const fs::path& dir) {
+  model_result r;
+  r.m = m;
+  r.e_pl_used = e_pl(m, s);
+  r.e_pl_rule = e_pl_from_rule(m);
+  std::cout << "\n== " << m.m_pl_mj << " M_J: a_pl = " << m.a_pl << " au, e_pl = " << r.e_pl_used
+            << (s.use_table_e_pl ? " (Table 1)" : " (eq. ll rule)") << "\n";
+  // Step 1.
+  auto t0 = std::chrono::steady_clock::now();
+  const auto s1 = run_step1(m, s, dir);
+  r.t_step1 = seconds_since(t0);
+  r.survivors = s1.survivors.size();
+  write_batch(dir / "parents.npy", s1.survivors);
+  if (s1.chunks_run > 0)  // new parents: earlier grains are stale
+    for (double beta : betas) fs::remove(dir / fmt(beta, "grains_beta%g.npy"));
+  std::cout << "Step 1: " << r.survivors << " of " << s.particles << " parents stable after " << s1.t
+            << " yr (" << fmt(r.t_step1, "%.1f") << " s" << (s1.chunks_run == 0 ? ", from checkpoint" : "")
+            << ")\n";
+  {
+    std::vector<double> inc0;
+    parents_start(m, s, &inc0);
+    std::size_t raised = 0;
+    for (std::size_t i = 0; i < s1.survivors.size(); ++i) {
+      const auto el = keeler::elements_from_state(s1.survivors.state(i), gm_star(s));
+      raised += el.inc - inc0[std::size_t(s1.survivors.id(i))] > 0.0025;
+    }
+    r.inclination_raised = r.survivors ? double(raised) / double(r.survivors) : 0.0;
+  }
+  // Steps 2 and 3.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<keeler::beta_profile<double>> profiles;
+  for (std::size_t k = 0; k < betas.size(); ++k) {
+    const double beta = betas[k];
+    const fs::path f = dir / fmt(beta, "grains_beta%g.npy");
+    keeler::particle_batch<> grains;
+    if (fs::exists(f)) {
+      grains = read_batch(f);
+    } else {
+      grains = run_step2(m, s, s1.survivors, s1.planet, beta);
+      write_batch(f, grains);
+    }
+    r.grains[k] = grains.size();
+    profiles.push_back({beta, surface_density(s, grains, beta)});
+  }
+  r.t_step2 = seconds_since(t0);
+  std::cout << "Step 2: grains left after " << s.t_col << " yr per beta:";
+  for (std::size_t k = 0; k < betas.size(); ++k) std::cout << " " << r.grains[k];
+  std::cout << " (" << fmt(r.t_step2, "%.1f") << " s)\n";
+  const auto tau = keeler::optical_depth(profiles, s.q);
+  // Step 4.
+  r.edge = measure_edge(m, s, tau);
+  std::cout << "Step 4: half-maximum radius " << fmt(r.edge.tau.a_half, "%.2f") << " au (K05: "
+            << s.a_inner_k05 << "), peak at " << fmt(r.edge.tau.a_peak, "%.2f") << " au, delta = "
+            << fmt(r.edge.tau.delta, "%.3f") << ", (a_half - a_pl) / (mu^(2/7) a_pl) = "
+            << fmt(r.edge.coefficient, "%.3f") << ", " << fmt(r.edge.hill_separation, "%.2f") << " R_H\n";
+  // profiles.csv
+  const auto g = grid(s);
+  const auto k05 = keeler::k05_profile(g, s.a_inner_k05);
+  keeler::csv_table t;
+  t.names.push_back("a");
+  for (double b : betas) t.names.push_back(fmt(b, "N_beta%g"));
+  t.names.push_back("tau");
+  t.names.push_back("k05");
+  t.columns.assign(t.names.size(), {});
+  const double tau_peak = r.edge.tau.peak;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    t.columns[0].push_back(g.centre(i));
+    for (std::size_t k = 0; k < betas.size(); ++k) t.columns[k + 1].push_back(profiles[k].density[i]);
+    t.columns[betas.size() + 1].push_back(tau[i] / tau_peak);
+    t.columns[betas.size() + 2].push_back(k05[i]);
+  }
+  keeler::write_csv((dir / "profiles.csv").string(), t);
+  return r;
+}
+
+void write_summary(const fs::path& out, const options& o, const std::vector<model_result>& rs) {
+  keeler::csv_table t;
+  t.names = {"m_pl_mj", "a_pl", "e_pl_used", "e_pl_table", "e_pl_rule", "survivors", "survivors_paper"};
+  for (double b : betas) t.names.push_back(fmt(b, "grains_beta%g"));
+  for (const char* n : {"a_half", "a_peak", "delta", "coefficient", "hill_separation", "apocentre",
+                        "inclination_raised", "seconds_step1", "seconds_step2"})
+    t.names.push_back(n);
+  t.columns.assign(t.names.size(), {});
+  for (const auto& r : rs) {
+    std::vector<double> row = {r.m.m_pl_mj, r.m.a_pl, r.e_pl_used, r.m.e_pl_table, r.e_pl_rule,
+                               double(r.survivors), double(r.m.survivors_paper)};
+    for (auto n : r.grains) row.push_back(double(n));
+    for (double v : {r.edge.tau.a_half, r.edge.tau.a_peak, r.edge.tau.delta, r.edge.coefficient,
+                     r.edge.hill_separation, r.edge.apocentre, r.inclination_raised, r.t_step1, r.t_step2})
+      row.push_back(v);
+    for (std::size_t q = 0; q < row.size(); ++q) t.columns[q].push_back(row[q]);
+  }
+  keeler::write_csv((out / "summary.csv").string(), t);
+
+  std::ofstream md(out / "report.md");
+  md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, preset `" << o.preset << "`\n\n"
+     << "N_tp(0) = " << o.s.particles << ", t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col
+     << " yr, dt = 15000 d, BS eps = " << o.s.eps << ", seed " << o.s.seed << ", e_pl from "
+     << (o.s.use_table_e_pl ? "Table 1" : "eq. (ll) at 140.7 au") << ".\n\n"
+     << "| M_pl (M_J) | a_pl (au) | e_pl Table 1 | e_pl eq. (ll) | stable parents, paper | ours |"
+        " grains per beta 0 ... 0.4, paper | ours |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs) {
+    md << "| " << r.m.m_pl_mj << " | " << r.m.a_pl << " | " << r.m.e_pl_table << " | " << fmt(r.e_pl_rule, "%.4f")
+       << " | " << r.m.survivors_paper << " | " << r.survivors << " | ";
+    for (std::size_t k = 0; k < 8; ++k) md << (k ? ", " : "") << r.m.grains_paper[k];
+    md << " | ";
+    for (std::size_t k = 0; k < 8; ++k) md << (k ? ", " : "") << r.grains[k];
+    md << " |\n";
+  }
+  md << "\n| M_pl (M_J) | half-maximum radius (au; paper 133) | peak (au) | delta (paper 0.034 for <= 1 M_J) |"
+        " (a_half - a_pl)/(mu^(2/7) a_pl) (paper 2.0 +- 6%) | (a_half - a_pl)/R_H (paper 3.7-4.5) |"
+        " apocentre a_pl(1+e_pl) (au) | parents with i raised > 0.0025 (paper < 10%) |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs)
+    md << "| " << r.m.m_pl_mj << " | " << fmt(r.edge.tau.a_half, "%.2f") << " | " << fmt(r.edge.tau.a_peak, "%.2f")
+       << " | " << fmt(r.edge.tau.delta, "%.3f") << " | " << fmt(r.edge.coefficient, "%.3f") << " | "
+       << fmt(r.edge.hill_separation, "%.2f") << " | " << fmt(r.edge.apocentre, "%.1f") << " | "
+       << fmt(100 * r.inclination_raised, "%.1f") << "% |\n";
+  md << "\nWall time: ";
+  for (const auto& r : rs)
+    md << r.m.m_pl_mj << " M_J " << fmt(r.t_step1, "%.1f") << " s (Step 1) + " << fmt(r.t_step2, "%.1f")
+       << " s (Steps 2-3); ";
+  md << "on " << o.s.threads << " threads. Times of 0 s mean the work was read from earlier runs.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::cout.setf(std::ios::unitbuf);  // progress lines appear at once, also in a log
+    const options o = parse(argc, argv);
+    fs::create_directories(o.out);
+    std::cout << "Fomalhaut (Chiang et al. 2009), preset " << o.preset << ": " << o.s.particles
+              << " parents, t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col << " yr, " << o.s.threads
+              << " threads, output in " << o.out.string() << "\n";
+    std::vector<model_result> rs;
+    for (double mass : o.masses)
+      for (const auto& m : paper_models())
+        if (m.m_pl_mj == mass) rs.push_back(run_model(m, o.s, o.out / fmt(mass, "M%g")));
+    write_summary(o.out, o, rs);
+    std::cout << "\nreport: " << (o.out / "report.md").string() << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "fomalhaut: " << e.what() << "\n";
+    return 1;
+  }
+}

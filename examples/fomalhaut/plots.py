@@ -1,0 +1,133 @@
+#!/usr/bin/python3
+"""Figures of the Fomalhaut example from its output directory.
+
+    /usr/bin/python3 examples/fomalhaut/plots.py fomalhaut_out/paper
+
+Writes DIR/figures/*.png, after the paper's figures (Chiang et al. 2009):
+snapshots of parents and beta = 0.1 grains (Fig. 4), N_beta and tau for
+1 M_J (Fig. 5), tau for every model against K05 (Fig. 6), the parents'
+semimajor axes (with the mean-motion resonance gaps) and eccentricity
+vectors. Needs numpy and matplotlib (Debian: python3-numpy,
+python3-matplotlib).
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+G = 39.476926421  # au^3 yr^-2 Msun^-1 (keeler/core/constants.hpp)
+GM = G * 2.3
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    names, data = rows[0], np.array(rows[1:], dtype=float)
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def elements(states, gm):
+    """a, e, varpi (planar) and inclination from rows (id, x, y, z, vx, vy, vz)."""
+    r = states[:, 1:4]
+    v = states[:, 4:7]
+    rn = np.linalg.norm(r, axis=1)
+    a = 1.0 / (2.0 / rn - np.sum(v * v, axis=1) / gm)
+    h = np.cross(r, v)
+    evec = np.cross(v, h) / gm - r / rn[:, None]
+    inc = np.arccos(np.clip(h[:, 2] / np.linalg.norm(h, axis=1), -1, 1))
+    return a, evec, inc
+
+
+def model_dirs(out):
+    dirs = [d for d in os.listdir(out) if d.startswith("M") and os.path.isdir(os.path.join(out, d))]
+    return sorted(dirs, key=lambda d: float(d[1:]))
+
+
+def main(out):
+    fig_dir = os.path.join(out, "figures")
+    os.makedirs(fig_dir, exist_ok=True)
+    models = model_dirs(out)
+    focus = "M1" if "M1" in models else models[0]
+
+    # Snapshots (paper Fig. 4).
+    parents = np.load(os.path.join(out, focus, "parents.npy"))
+    grains = np.load(os.path.join(out, focus, "grains_beta0.1.npy"))
+    fig, ax = plt.subplots(1, 2, figsize=(11, 5.5), sharex=True, sharey=True)
+    t = np.linspace(0, 2 * np.pi, 400)
+    for axis, pts, title in ((ax[0], parents, "parent bodies"), (ax[1], grains, "beta = 0.1 grains")):
+        axis.plot(pts[:, 1], pts[:, 2], ",", color="k")
+        for a_k05 in (133.0, 158.0):  # K05 belt edges, e = 0.11, periastron on +x
+            rr = a_k05 * (1 - 0.11**2) / (1 + 0.11 * np.cos(t))
+            axis.plot(rr * np.cos(t), rr * np.sin(t), "r-", lw=0.8)
+        axis.plot(0, 0, "x", color="b")
+        axis.set_title(f"{focus[1:]} M_J: {title}")
+        axis.set_aspect("equal")
+        axis.set_xlabel("x (au)")
+    ax[0].set_ylabel("y (au)")
+    ax[0].set_xlim(-300, 300)
+    ax[0].set_ylim(-300, 300)
+    fig.tight_layout()
+    fig.savefig(os.path.join(fig_dir, "snapshots.png"), dpi=130)
+    plt.close(fig)
+
+    # N_beta and tau for the focus model (paper Fig. 5).
+    p = read_csv(os.path.join(out, focus, "profiles.csv"))
+    fig, ax = plt.subplots(2, 1, figsize=(7, 8), sharex=True)
+    n0 = p["N_beta0"].max()
+    for name in [n for n in p if n.startswith("N_beta")]:
+        ax[0].plot(p["a"], p[name] / n0, label="beta = " + name[6:])
+    ax[0].set_ylabel("N_beta / max N_0")
+    ax[0].legend(fontsize=8)
+    ax[1].plot(p["a"], p["tau"], "k-", label="tau (eq. linearcombo)")
+    ax[1].plot(p["a"], p["k05"], "b--", label="K05")
+    ax[1].set_xlabel("a (au)")
+    ax[1].set_ylabel("tau / max tau")
+    ax[1].legend()
+    ax[1].set_xlim(100, 220)
+    fig.tight_layout()
+    fig.savefig(os.path.join(fig_dir, "profiles_" + focus + ".png"), dpi=130)
+    plt.close(fig)
+
+    # tau for every model against K05 (paper Fig. 6).
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for m in models:
+        q = read_csv(os.path.join(out, m, "profiles.csv"))
+        ax.plot(q["a"], q["tau"], label=m[1:] + " M_J")
+    ax.plot(q["a"], q["k05"], "b--", label="K05")
+    ax.axvline(133, color="gray", lw=0.5)
+    ax.set_xlabel("a (au)")
+    ax.set_ylabel("tau / max tau")
+    ax.set_xlim(100, 220)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(fig_dir, "tau_models.png"), dpi=130)
+    plt.close(fig)
+
+    # Parents' semimajor axes and eccentricity vectors.
+    fig, ax = plt.subplots(len(models), 2, figsize=(10, 2.6 * len(models)), squeeze=False)
+    for row, m in enumerate(models):
+        s = np.load(os.path.join(out, m, "parents.npy"))
+        a, evec, _ = elements(s, GM)
+        ax[row, 0].hist(a, bins=np.arange(100, 150.25, 0.25), color="k")
+        ax[row, 0].set_ylabel(m[1:] + " M_J")
+        ax[row, 1].plot(evec[:, 0], evec[:, 1], ",", color="k")
+        ax[row, 1].set_aspect("equal")
+        ax[row, 1].set_xlim(0, 0.25)
+        ax[row, 1].set_ylim(-0.1, 0.1)
+    ax[-1, 0].set_xlabel("a (au), osculating, stable parents")
+    ax[-1, 1].set_xlabel("e cos varpi  (vs e sin varpi)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(fig_dir, "parents_a_e.png"), dpi=110)
+    plt.close(fig)
+    print("figures in", fig_dir)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
