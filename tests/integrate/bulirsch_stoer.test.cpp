@@ -273,3 +273,22 @@ TEST_CASE("Bulirsch-Stoer: a policy that reads the planets takes the lane-by-lan
   general.integrate(b, 0, 2000);
   for (std::size_t i = 0; i < a.size(); ++i) CHECK(keeler_test::rel_err(a.position(i), b.position(i)) < 1e-10);
 }
+
+TEST_CASE("Bulirsch-Stoer backward in time returns to the start; t1 = t0 changes nothing", "[bulirsch_stoer]") {
+  // Gravity only (time-reversible): 2000 yr forward then back at eps = 1e-12
+  // returns each particle to its start to the global error of one leg
+  // (~1e-8 relative after ~2 orbits at this eps, docs/bulirsch_stoer.md).
+  const auto start = anchors::particles(11, 5);
+  auto bs = make(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}, 1e-12);
+  auto b = start;
+  bs.integrate(b, 0, 2000);
+  bs.integrate(b, 2000, 0);
+  double worst = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) worst = std::max(worst, keeler_test::rel_err(b.position(i), start.position(i)));
+  WARN("BS forward and back over 2000 yr at eps 1e-12: worst |dr|/r = " << worst);
+  CHECK(worst < 1e-8);
+  auto c = start;
+  const auto st = bs.integrate(c, 5, 5);
+  for (std::size_t i = 0; i < c.size(); ++i) CHECK(c.position(i) == start.position(i));
+  CHECK(st.rejected == 0);
+}
