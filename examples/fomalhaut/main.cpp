@@ -35,6 +35,12 @@ struct options {
   settings s;
 };
 
+std::string fmt(double v, const char* f = "%.4g") {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
 std::vector<double> parse_list(const std::string& v) {
   std::vector<double> out;
   std::stringstream ss(v);
@@ -93,18 +99,13 @@ options parse(int argc, char** argv) {
     bool known = false;
     for (const auto& pm : paper_models()) known |= pm.m_pl_mj == m;
     if (!known)
-      throw keeler::invalid_input("fomalhaut: --models value " + std::to_string(m) +
+      throw keeler::invalid_input("fomalhaut: --models value " + fmt(m, "%g") +
                                   " must be one of the paper's masses 0.1, 0.3, 1, 3, 10 (M_J)");
   }
   if (o.s.particles < 1) throw keeler::invalid_input("fomalhaut: --particles must be >= 1");
   return o;
 }
 
-std::string fmt(double v, const char* f = "%.4g") {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -218,7 +219,11 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
   md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, preset `" << o.preset << "`\n\n"
      << "N_tp(0) = " << o.s.particles << ", t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col
      << " yr, dt = 15000 d, BS eps = " << o.s.eps << ", seed " << o.s.seed << ", e_pl from "
-     << (o.s.use_table_e_pl ? "Table 1" : "eq. (ll) at 140.7 au") << ".\n\n"
+     << (o.s.use_table_e_pl ? "Table 1" : "eq. (ll) at 140.7 au") << ".\n\n";
+  if (o.s.particles != 10000 || o.s.t_age != 1e8 || o.s.t_col != 1e5)
+    md << "**Not the paper's setup** (10^4 parents, 10^8 yr, t_col = 10^5 yr): the counts and edges below "
+          "are not comparable with Table 1's.\n\n";
+  md
      << "| M_pl (M_J) | a_pl (au) | e_pl Table 1 | e_pl eq. (ll) | stable parents, paper | ours |"
         " grains per beta 0 ... 0.4, paper | ours |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rs) {
@@ -242,7 +247,7 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
   for (const auto& r : rs)
     md << r.m.m_pl_mj << " M_J " << fmt(r.t_step1, "%.1f") << " s (Step 1) + " << fmt(r.t_step2, "%.1f")
        << " s (Steps 2-3); ";
-  md << "on " << o.s.threads << " threads. Times of 0 s mean the work was read from earlier runs.\n";
+  md << "on " << o.s.threads << " threads (steps read from an earlier run's files take ~0 s).\n";
 }
 
 }  // namespace
@@ -263,7 +268,7 @@ int main(int argc, char** argv) {
     std::cout << "\nreport: " << (o.out / "report.md").string() << "\n";
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "fomalhaut: " << e.what() << "\n";
+    std::cerr << e.what() << "\n";
     return 1;
   }
 }
