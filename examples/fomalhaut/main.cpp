@@ -18,6 +18,7 @@
 #include "fomalhaut.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -41,11 +42,25 @@ std::string fmt(double v, const char* f = "%.4g") {
   return b;
 }
 
+// The value of option k as a number, or an error naming it.
+double number(const std::string& k, const std::string& v) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || !std::isfinite(x))
+    throw keeler::invalid_input("fomalhaut: " + k + " = " + v + " must be a number");
+  return x;
+}
+
 std::vector<double> parse_list(const std::string& v) {
   std::vector<double> out;
   std::stringstream ss(v);
   std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(std::stod(item));
+  while (std::getline(ss, item, ',')) out.push_back(number("--models", item));
   return out;
 }
 
@@ -81,12 +96,12 @@ options parse(int argc, char** argv) {
     if (k == "--preset") continue;
     else if (k == "--models") o.masses = parse_list(v);
     else if (k == "--out") o.out = v;
-    else if (k == "--threads") o.s.threads = unsigned(std::stoul(v));
-    else if (k == "--particles") o.s.particles = std::stoul(v);
-    else if (k == "--t-age") o.s.t_age = std::stod(v);
-    else if (k == "--t-col") o.s.t_col = std::stod(v);
-    else if (k == "--chunk") o.s.chunk = std::stod(v);
-    else if (k == "--seed") o.s.seed = std::stoull(v);
+    else if (k == "--threads") o.s.threads = unsigned(number(k, v));
+    else if (k == "--particles") o.s.particles = std::size_t(number(k, v));
+    else if (k == "--t-age") o.s.t_age = number(k, v);
+    else if (k == "--t-col") o.s.t_col = number(k, v);
+    else if (k == "--chunk") o.s.chunk = number(k, v);
+    else if (k == "--seed") o.s.seed = std::uint64_t(number(k, v));
     else if (k == "--e-pl") {
       if (v != "table" && v != "rule") throw keeler::invalid_input("fomalhaut: --e-pl = " + v + " must be table or rule");
       o.s.use_table_e_pl = v == "table";
@@ -103,6 +118,9 @@ options parse(int argc, char** argv) {
                                   " must be one of the paper's masses 0.1, 0.3, 1, 3, 10 (M_J)");
   }
   if (o.s.particles < 1) throw keeler::invalid_input("fomalhaut: --particles must be >= 1");
+  if (o.s.threads < 1) throw keeler::invalid_input("fomalhaut: --threads must be >= 1");
+  if (!(o.s.t_age > 0) || !(o.s.t_col > 0) || !(o.s.chunk > 0))
+    throw keeler::invalid_input("fomalhaut: --t-age, --t-col and --chunk must be > 0");
   return o;
 }
 
