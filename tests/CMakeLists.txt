@@ -19,6 +19,7 @@ add_executable(keeler_tests
   integrate/removal.test.cpp
   integrate/wisdom_holman.test.cpp
   integrate/bulirsch_stoer.test.cpp
+  integrate/ensemble.test.cpp
   secular/laplace_coefficients.test.cpp
   secular/laplace_lagrange.test.cpp
   secular/forced_orbit.test.cpp
@@ -28,6 +29,7 @@ add_executable(keeler_tests
   disk/optical_depth.test.cpp
   io/npy.test.cpp
   io/csv.test.cpp
+  io/checkpoint.test.cpp
   keeler.test.cpp
   examples/fomalhaut.test.cpp)
 target_link_libraries(keeler_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)

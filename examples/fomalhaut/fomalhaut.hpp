@@ -17,10 +17,10 @@
 //  Step 4 (sec. 3.1.4): the half-maximum radius of tau against K05's
 //    a_inner = 133 au, the edge's sharpness, the chaotic-zone coefficient.
 //
-// Step 1 runs in chunks (default 10^6 yr). Every chunk starts from the state
-// written at the end of the previous one, whether or not the run was
-// interrupted, so a resumed run is bitwise the same as an uninterrupted one
-// and a long run never loses more than the chunk in progress.
+// Step 1 runs in checkpointed chunks (default 10^6 yr) through
+// keeler::run_wisdom_holman_checkpointed: a resumed run is bitwise the same
+// as an uninterrupted one and a long run never loses more than the chunk in
+// progress.
 #pragma once
 
 #include <keeler/keeler.hpp>
@@ -170,90 +170,27 @@ struct step1_result {
   std::size_t chunks_run = 0;                ///< chunks computed by this call (0: all from files)
 };
 
-/// What a Step 1 checkpoint must agree with to be continued.
-inline std::vector<double> fingerprint(const model& m, const settings& s) {
-  return {double(s.particles), double(s.seed), e_pl(m, s), m.a_pl, m.m_pl_mj, s.dt, s.chunk};
-}
-
-/// Step 1 with checkpoints in dir: after each chunk, dir holds
-/// step1_particles.npy, step1_planet.npy (t, steps, x, y, z, vx, vy, vz, then the
-/// settings' fingerprint) and
-/// step1_removals.csv; a call finds them and goes on from there.
-/// max_chunks limits the chunks this call computes (for tests: an
-/// interrupted run).
+/// Step 1 with checkpoints in dir (keeler/integrate/ensemble.hpp): a call
+/// finds the last checkpoint and goes on from there; max_chunks limits the
+/// chunks this call computes (for tests: an interrupted run).
 inline step1_result run_step1(const model& m, const settings& s, const fs::path& dir,
                               std::size_t max_chunks = std::size_t(-1)) {
-  fs::create_directories(dir);
-  const fs::path fp = dir / "step1_particles.npy", fpl = dir / "step1_planet.npy",
-                 frm = dir / "step1_removals.csv";
   const std::uint64_t total_steps = std::uint64_t(std::llround(s.t_age / s.dt));
   const std::uint64_t chunk_steps = std::max<std::uint64_t>(1, std::uint64_t(std::llround(s.chunk / s.dt)));
-  step1_result r;
-  std::uint64_t done = 0;
-  if (fs::exists(fp) && fs::exists(fpl)) {
-    r.survivors = read_batch(fp);
-    const auto pl = keeler::read_npy<double>(fpl.string());
-    const std::vector<double> want = fingerprint(m, s);
-    if (pl.data.size() != 8 + want.size() || !std::equal(want.begin(), want.end(), pl.data.begin() + 8))
-      throw keeler::invalid_input("fomalhaut: the Step 1 checkpoint in '" + dir.string() +
-                                  "' was made with other settings (particles, seed, e_pl, dt or chunk): "
-                                  "remove it or choose another output directory");
-    done = std::uint64_t(pl.data[1]);
-    r.planet = {{pl.data[2], pl.data[3], pl.data[4]}, {pl.data[5], pl.data[6], pl.data[7]}};
-    if (fs::exists(frm)) {
-      const auto t = keeler::read_csv(frm.string());
-      for (std::size_t i = 0; i < t.column("id").size(); ++i) {
-        keeler::removal_record<> rec;
-        rec.id = std::int64_t(t.column("id")[i]);
-        rec.t = t.column("t")[i];
-        rec.cause = keeler::removal_cause(int(t.column("cause")[i]));
-        rec.body = std::int32_t(t.column("body")[i]);
-        rec.heliocentric = {{t.column("x")[i], t.column("y")[i], t.column("z")[i]},
-                            {t.column("vx")[i], t.column("vy")[i], t.column("vz")[i]}};
-        r.removals.push_back(rec);
-      }
-    }
-  } else {
-    r.survivors = parents_start(m, s);
-    r.planet = planet_start(m, s);
-  }
   keeler::wisdom_holman_options o;
   o.threads = s.threads;
-  while (done < total_steps && r.chunks_run < max_chunks) {
-    const std::uint64_t n = std::min(chunk_steps, total_steps - done);
-    keeler::wisdom_holman<> wh(gm_star(s), {{gm_planet(m), r.planet}}, r.survivors, s.dt,
-                               keeler::wh_default_removal(s.r_max_parents), {}, o);
-    wh.step(n);
-    const double t0 = double(done) * s.dt;
-    for (auto rec : wh.removals()) {
-      rec.t += t0;
-      r.removals.push_back(rec);
-    }
-    r.survivors = wh.particles_heliocentric();
-    r.planet = wh.planets_heliocentric()[0];
-    done += n;
-    ++r.chunks_run;
-    // The checkpoint: removals first, then the particles, then the planet
-    // file whose step count marks the checkpoint complete.
-    keeler::csv_table t;
-    t.names = {"id", "t", "cause", "body", "x", "y", "z", "vx", "vy", "vz"};
-    t.columns.assign(t.names.size(), {});
-    for (const auto& rec : r.removals) {
-      const double row[10] = {double(rec.id), rec.t, double(int(rec.cause)), double(rec.body),
-                              rec.heliocentric.r.x(), rec.heliocentric.r.y(), rec.heliocentric.r.z(),
-                              rec.heliocentric.v.x(), rec.heliocentric.v.y(), rec.heliocentric.v.z()};
-      for (int q = 0; q < 10; ++q) t.columns[std::size_t(q)].push_back(row[q]);
-    }
-    keeler::write_csv(frm.string() + ".tmp", t);
-    fs::rename(frm.string() + ".tmp", frm);
-    write_batch(fp, r.survivors);
-    std::vector<double> pl = {double(done) * s.dt, double(done), r.planet.r.x(), r.planet.r.y(),
-                              r.planet.r.z(),          r.planet.v.x(), r.planet.v.y(), r.planet.v.z()};
-    for (double v : fingerprint(m, s)) pl.push_back(v);
-    keeler::write_npy(fpl.string() + ".tmp", pl, {pl.size()});
-    fs::rename(fpl.string() + ".tmp", fpl);
-  }
-  r.t = double(done) * s.dt;
+  // The run's own fingerprint has dt, the chunk, N and the masses; the
+  // initial conditions' seed and the planet's orbit are added here.
+  const auto run = keeler::run_wisdom_holman_checkpointed(
+      gm_star(s), {{gm_planet(m), planet_start(m, s)}}, parents_start(m, s), s.dt, total_steps, chunk_steps,
+      dir / "step1", keeler::wh_default_removal(s.r_max_parents), keeler::point_mass_gravity{}, o,
+      {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max}, max_chunks);
+  step1_result r;
+  r.survivors = run.particles;
+  r.planet = run.planets.at(0).heliocentric;
+  r.removals = run.removals;
+  r.t = run.time(s.dt);
+  r.chunks_run = run.chunks_run;
   return r;
 }
 

@@ -18,8 +18,10 @@
 #include <keeler/forces/point_mass_gravity.hpp>
 #include <keeler/forces/radiation.hpp>
 #include <keeler/integrate/bulirsch_stoer.hpp>
+#include <keeler/integrate/ensemble.hpp>
 #include <keeler/integrate/removal.hpp>
 #include <keeler/integrate/wisdom_holman.hpp>
+#include <keeler/io/checkpoint.hpp>
 #include <keeler/io/csv.hpp>
 #include <keeler/io/npy.hpp>
 #include <keeler/secular/forced_orbit.hpp>

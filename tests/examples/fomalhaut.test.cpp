@@ -61,43 +61,19 @@ TEST_CASE("Fomalhaut Step 1 initial conditions follow sec. 3.1.1", "[fomalhaut]"
   CHECK(fomalhaut::e_pl_from_rule(m) == Approx(0.12537).epsilon(1e-4));
 }
 
-TEST_CASE("Fomalhaut Step 1: an interrupted run resumes to the same bits", "[fomalhaut]") {
+TEST_CASE("Fomalhaut Step 1 resumes its checkpoint and refuses another seed's", "[fomalhaut]") {
+  // The chunked run itself is tested in tests/integrate/ensemble.test.cpp;
+  // here: the example's fingerprint covers its initial conditions.
   fomalhaut::settings s;
-  s.particles = 300;
-  s.chunk = 243 * s.dt;  // four whole chunks of 243 steps
-  s.t_age = 4 * s.chunk;
-  s.threads = 2;
-  const auto& m = fomalhaut::paper_models()[4];  // 10 M_J: removals happen early
-  const auto whole = fomalhaut::run_step1(m, s, fresh_dir("whole"));
-  CHECK(whole.chunks_run == 4);
-  REQUIRE(!whole.removals.empty());
-  const fs::path dir = fresh_dir("parts");
-  const auto first = fomalhaut::run_step1(m, s, dir, 1);
-  CHECK(first.chunks_run == 1);
-  CHECK(first.t < s.t_age);
-  const auto second = fomalhaut::run_step1(m, s, dir, 2);
-  CHECK(second.chunks_run == 2);
+  s.particles = 100;
+  s.chunk = 100 * s.dt;
+  s.t_age = 3 * s.chunk;
+  const auto& m = fomalhaut::paper_models()[4];
+  const fs::path dir = fresh_dir("resume");
+  CHECK(fomalhaut::run_step1(m, s, dir, 1).chunks_run == 1);
   const auto rest = fomalhaut::run_step1(m, s, dir);
-  CHECK(rest.chunks_run == 1);
-  CHECK(rest.t == whole.t);
-  REQUIRE(rest.survivors.size() == whole.survivors.size());
-  for (std::size_t i = 0; i < whole.survivors.size(); ++i) {
-    CHECK(rest.survivors.id(i) == whole.survivors.id(i));
-    CHECK(rest.survivors.position(i) == whole.survivors.position(i));
-    CHECK(rest.survivors.velocity(i) == whole.survivors.velocity(i));
-  }
-  CHECK(rest.planet.r == whole.planet.r);
-  REQUIRE(rest.removals.size() == whole.removals.size());
-  for (std::size_t i = 0; i < whole.removals.size(); ++i) {
-    CHECK(rest.removals[i].id == whole.removals[i].id);
-    CHECK(rest.removals[i].t == whole.removals[i].t);
-    CHECK(rest.removals[i].cause == whole.removals[i].cause);
-  }
-  // Done is done: a further call computes nothing and returns the same.
-  const auto again = fomalhaut::run_step1(m, s, dir);
-  CHECK(again.chunks_run == 0);
-  CHECK(again.survivors.size() == whole.survivors.size());
-  // A checkpoint made with other settings is refused, naming the rule.
+  CHECK(rest.chunks_run == 2);
+  CHECK(rest.t == Approx(s.t_age).epsilon(1e-12));
   fomalhaut::settings other = s;
   other.seed = 7;
   CHECK_THROWS_AS(fomalhaut::run_step1(m, other, dir), keeler::invalid_input);
