@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <limits>
+#include <string>
 
 namespace keeler_test {
 
@@ -21,6 +23,13 @@ template <class T>
 T rel_err(T a, T b) {
   using std::abs;
   return abs(a - b) / std::max(abs(b), std::numeric_limits<T>::min());
+}
+
+/// An empty directory keeler_<name> under the system's temporary directory.
+inline std::filesystem::path fresh_temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("keeler_" + name);
+  std::filesystem::remove_all(d);
+  return d;
 }
 
 /// |a - b| / |b| for 3-vectors.

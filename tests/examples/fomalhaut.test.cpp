@@ -15,11 +15,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("keeler_fomalhaut_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return keeler_test::fresh_temp_dir("fomalhaut_" + name); }
 
 const fomalhaut::model& model_1mj() { return fomalhaut::paper_models()[2]; }
 }  // namespace

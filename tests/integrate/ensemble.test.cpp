@@ -1,6 +1,7 @@
 #include <keeler/integrate/ensemble.hpp>
 
 #include "support/anchors_system.hpp"
+#include "test_helpers.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -9,11 +10,7 @@
 namespace {
 namespace fs = std::filesystem;
 using keeler_test::anchors;
-fs::path fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("keeler_ensemble_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh(const std::string& name) { return keeler_test::fresh_temp_dir("ensemble_" + name); }
 }  // namespace
 
 TEST_CASE("a checkpointed Wisdom-Holman run resumed after interruptions is bitwise the same", "[ensemble]") {

@@ -1,5 +1,7 @@
 #include <keeler/io/checkpoint.hpp>
 
+#include "test_helpers.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,11 +11,7 @@
 
 namespace {
 namespace fs = std::filesystem;
-fs::path fresh(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("keeler_checkpoint_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh(const std::string& name) { return keeler_test::fresh_temp_dir("checkpoint_" + name); }
 keeler::checkpoint sample(double scale) {
   keeler::checkpoint c;
   c.arrays["state"] = {{2, 3}, {scale * 0.1, -1e-300, 3.0, std::nextafter(1.0, 2.0), 1e300, -0.0}};
