@@ -32,7 +32,7 @@
 // only the controller's decisions are made lane by lane. A lane whose
 // particle has decided its step (accepted, or rejected at its last column)
 // rides along until every lane has decided; a lane whose particle reaches t1
-// (or is removed) takes the next particle of the thread's share at once, so
+// (or is removed) takes the next particle not yet taken by any thread, so
 // one eccentric grain never holds up the others. Every lane performs the
 // same operations on its own data only, so a particle's result does not
 // depend on its lane, on the other particles, on their order or on the
@@ -59,6 +59,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -215,9 +216,10 @@ class bulirsch_stoer {
     std::vector<particle_result> res(n);
     std::vector<bulirsch_stoer_stats> st(nth);
     std::vector<std::exception_ptr> err(nth);
+    std::atomic<std::size_t> next{0};  // the next particle for any thread's free lane
     auto work = [&](std::size_t c) {
       try {
-        run_lanes(batch, n * c / nth, n * (c + 1) / nth, t0, t1, res, st[c]);
+        run_lanes(batch, next, t0, t1, res, st[c]);
       } catch (...) {
         err[c] = std::current_exception();
       }
@@ -319,17 +321,29 @@ class bulirsch_stoer {
     }
   }
 
-  // The particles [lo, hi) of the batch, W at a time (see the header comment).
-  void run_lanes(const particle_batch<T>& batch, std::size_t lo, std::size_t hi, T t0, T t1,
-                 std::vector<particle_result>& res, bulirsch_stoer_stats& st) const {
-    if (lo >= hi) return;
+  // Particles of the batch W at a time (see the header comment), each taken
+  // from the shared counter `next` when a lane is free, so that the threads
+  // stay busy until the last particles.
+  void run_lanes(const particle_batch<T>& batch, std::atomic<std::size_t>& next, T t0, T t1,
+                 std::vector<particle_result>& res, bulirsch_stoer_stats& out) const {
+    const std::size_t hi = batch.size();
+    auto take = [&]() { return next.fetch_add(1, std::memory_order_relaxed); };
+    // Counted here and stored at the end: the threads' stats sit side by
+    // side in memory, and counting into them directly would bounce their
+    // cache line between the cores at every column.
+    bulirsch_stoer_stats st;
+    struct store {
+      bulirsch_stoer_stats& to;
+      const bulirsch_stoer_stats& from;
+      ~store() { to = from; }
+    } store_at_exit{out, st};
     workspace ws(system_.planets());
     lane6 y, f0, za, zb, f, ynew, start;
     std::array<std::array<lane6, max_cols + 1>, 2> rows;
     alignas(64) T t[W], H[W], h[W], tm[W], h2[W], err[W];
     std::array<lane_state, W> ls;
     const T dir = t1 >= t0 ? T(1) : T(-1);
-    std::size_t next = lo, live = 0;
+    std::size_t live = 0;
 
     // Puts particle i into lane l (state, time t0, initial step and order).
     auto load = [&](std::size_t l, std::size_t i) {
@@ -348,8 +362,8 @@ class bulirsch_stoer {
       particle_result& r = res[ls[l].index];
       for (int q = 0; q < 3; ++q) r.state.r[q] = y.c[q][l], r.state.v[q] = y.c[q + 3][l];
       if (r.cause == removal_cause::none) r.t = t[l];
-      if (next < hi) {
-        load(l, next++);
+      if (const std::size_t i = take(); i < hi) {
+        load(l, i);
       } else {
         ls[l].live = false, --live;
         for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l];
@@ -357,12 +371,12 @@ class bulirsch_stoer {
       }
     };
     for (std::size_t l = 0; l < W; ++l) {
-      if (next < hi) {
-        load(l, next++), ++live;
-      } else {  // fewer particles than lanes: idle copies of lane 0
-        for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l] = start.c[q][0];
-        t[l] = t[0], H[l] = H[0];
-      }
+      if (const std::size_t i = take(); i < hi) load(l, i), ++live;
+    }
+    if (live == 0) return;  // the other threads took every particle
+    for (std::size_t l = live; l < W; ++l) {  // fewer particles than lanes: idle copies of lane 0
+      for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l] = start.c[q][0];
+      t[l] = t[0], H[l] = H[0];
     }
     const int last_col = opt_.max_columns - 1;
     while (live > 0) {
