@@ -86,6 +86,10 @@ struct settings {
   unsigned threads = 1;
   std::uint64_t seed = 2009;
   bool use_table_e_pl = true;         ///< false: e_pl from eq. (ll) at 140.7 au, e = 0.11
+  /// Step 1's Hill-sphere check: at step ends only (false), or also along
+  /// each particle's straight track over the last step (true; see
+  /// keeler::hill_sphere_rule's lookback), as swift checks encounters.
+  bool hill_within_step = false;
 };
 
 inline double gm_star(const settings& s) { return keeler::constants::G * s.m_star; }
@@ -170,6 +174,14 @@ struct step1_result {
   std::size_t chunks_run = 0;                ///< chunks computed by this call (0: all from files)
 };
 
+/// Step 1's removal: the Hill sphere and r > 1000 au (sec. 3.1.1).
+inline keeler::removal_rules<keeler::hill_sphere_rule<>, keeler::beyond_distance_rule<>> parents_removal(
+    const settings& s) {
+  return keeler::removal_rules<keeler::hill_sphere_rule<>, keeler::beyond_distance_rule<>>{
+      keeler::hill_sphere_rule<>{1.0, s.hill_within_step ? s.dt : 0.0},
+      keeler::beyond_distance_rule<>{s.r_max_parents}};
+}
+
 /// Step 1 with checkpoints in dir (keeler/integrate/ensemble.hpp): a call
 /// finds the last checkpoint and goes on from there; max_chunks limits the
 /// chunks this call computes (for tests: an interrupted run).
@@ -183,8 +195,8 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
   // initial conditions' seed and the planet's orbit are added here.
   const auto run = keeler::run_wisdom_holman_checkpointed(
       gm_star(s), {{gm_planet(m), planet_start(m, s)}}, parents_start(m, s), s.dt, total_steps, chunk_steps,
-      dir / "step1", keeler::wh_default_removal(s.r_max_parents), keeler::point_mass_gravity{}, o,
-      {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max}, max_chunks);
+      dir / "step1", parents_removal(s), keeler::point_mass_gravity{}, o,
+      {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)}, max_chunks);
   step1_result r;
   r.survivors = run.particles;
   r.planet = run.planets.at(0).heliocentric;

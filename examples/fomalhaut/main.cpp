@@ -3,7 +3,7 @@
 //
 //   fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]
 //             [--threads N] [--particles N] [--t-age YR] [--t-col YR]
-//             [--chunk YR] [--seed N] [--e-pl table|rule]
+//             [--chunk YR] [--seed N] [--e-pl table|rule] [--hill-check end|step]
 //
 // paper (default): 10^4 parents over 10^8 yr, grains over 10^5 yr, all five
 // models. quick: the 1 M_J model with 2000 parents over 10^6 yr and grains
@@ -72,7 +72,7 @@ options parse(int argc, char** argv) {
     if (k == "--help" || k == "-h") {
       std::cout << "usage: fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]\n"
                    "                 [--threads N] [--particles N] [--t-age YR] [--t-col YR]\n"
-                   "                 [--chunk YR] [--seed N] [--e-pl table|rule]\n";
+                   "                 [--chunk YR] [--seed N] [--e-pl table|rule] [--hill-check end|step]\n";
       std::exit(0);
     }
     if (k.rfind("--", 0) != 0 || i + 1 >= argc)
@@ -102,7 +102,11 @@ options parse(int argc, char** argv) {
     else if (k == "--t-col") o.s.t_col = number(k, v);
     else if (k == "--chunk") o.s.chunk = number(k, v);
     else if (k == "--seed") o.s.seed = std::uint64_t(number(k, v));
-    else if (k == "--e-pl") {
+    else if (k == "--hill-check") {
+      if (v != "end" && v != "step")
+        throw keeler::invalid_input("fomalhaut: --hill-check = " + v + " must be end or step");
+      o.s.hill_within_step = v == "step";
+    } else if (k == "--e-pl") {
       if (v != "table" && v != "rule") throw keeler::invalid_input("fomalhaut: --e-pl = " + v + " must be table or rule");
       o.s.use_table_e_pl = v == "table";
     } else {
@@ -237,7 +241,8 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
   md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, preset `" << o.preset << "`\n\n"
      << "N_tp(0) = " << o.s.particles << ", t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col
      << " yr, dt = 15000 d, BS eps = " << o.s.eps << ", seed " << o.s.seed << ", e_pl from "
-     << (o.s.use_table_e_pl ? "Table 1" : "eq. (ll) at 140.7 au") << ".\n\n";
+     << (o.s.use_table_e_pl ? "Table 1" : "eq. (ll) at 140.7 au") << ", Hill sphere checked "
+     << (o.s.hill_within_step ? "along each step's track" : "at step ends") << ".\n\n";
   if (o.s.particles != 10000 || o.s.t_age != 1e8 || o.s.t_col != 1e5)
     md << "**Not the paper's setup** (10^4 parents, 10^8 yr, t_col = 10^5 yr): the counts and edges below "
           "are not comparable with Table 1's.\n\n";

@@ -30,3 +30,31 @@ TEST_CASE("removal rules flag by distance and Hill sphere, first rule wins", "[r
   CHECK_THROWS_WITH(keeler::hill_sphere_rule<>{0.0}, "hill_sphere_rule: factor = 0 must be > 0");
   CHECK(keeler::name(keeler::removal_cause::hill_sphere) == "hill_sphere");
 }
+
+TEST_CASE("the Hill-sphere rule with lookback catches a passage between step ends", "[removal]") {
+  // Planet at (100, 0, 0) at rest, R_H = 5. Particles moving along y at
+  // 1 au/yr, now at y = +8 (so 8 yr ago at y = 0):
+  //  0: x = 103 (passed 3 au from the planet 8 yr ago)  -> caught with lookback 10 yr;
+  //  1: the same, but lookback 5 yr (the closest point is older) -> kept;
+  //  2: x = 107 (closest 7 au > R_H) -> kept;
+  //  3: x = 103, moving towards +y from y = -8 (closest approach still ahead) -> kept.
+  using keeler::vec3;
+  std::vector<vec3<>> pos{{0, 0, 0}, {100, 0, 0}}, vel{{0, 0, 0}, {0, 0, 0}};
+  std::vector<double> gm{1, 1e-3}, hill{0, 5};
+  keeler::body_field<> f;
+  f.position = pos, f.velocity = vel, f.gm = gm, f.hill_radius = hill;
+  std::vector<double> x{103, 103, 107, 103}, y{8, 8, 8, -8}, z(4, 0.0), vx(4, 0.0), vy(4, 1.0), vz(4, 0.0);
+  auto run = [&](double lookback, std::size_t i) {
+    keeler::removal_cause c = keeler::removal_cause::none;
+    std::int32_t b = -1;
+    const keeler::particle_view<> p{&x[i], &y[i], &z[i], &vx[i], &vy[i], &vz[i], 1};
+    keeler::hill_sphere_rule<>{1.0, lookback}.flag(f, p, &c, &b);
+    return c;
+  };
+  CHECK(run(10, 0) == keeler::removal_cause::hill_sphere);
+  CHECK(run(0, 0) == keeler::removal_cause::none);  // the end-of-step check alone misses it
+  CHECK(run(5, 1) == keeler::removal_cause::none);
+  CHECK(run(10, 2) == keeler::removal_cause::none);
+  CHECK(run(10, 3) == keeler::removal_cause::none);
+  CHECK_THROWS_WITH(keeler::hill_sphere_rule<>(1.0, -1.0), "hill_sphere_rule: lookback = -1 must be >= 0 (yr)");
+}

@@ -61,14 +61,26 @@ struct removal_record {
 /// Removes particles inside a planet's Hill sphere,
 /// R_H = factor * (m_pl / (3 M_star))^(1/3) a_pl (the field's hill_radius
 /// holds R_H with factor 1).
+///
+/// Checked where the particles are when the rule is applied (the end of a
+/// step). With lookback > 0 (yr; set it to the step), a particle is also
+/// removed if its track relative to the planet, drawn as a straight line
+/// back from its present relative position and velocity, came within R_H
+/// during the last lookback years: an approach between two step ends, like
+/// swift's close-encounter check within a step. (With dt = 15000 d a
+/// particle passing a Jupiter at 109 au moves a few au relative to it per
+/// step, comparable to R_H = 5.6 au.)
 template <class T = double>
 struct hill_sphere_rule {
   static constexpr removal_cause cause = removal_cause::hill_sphere;
   T factor = T(1);
+  T lookback = T(0);
 
-  explicit hill_sphere_rule(T f = T(1)) : factor(f) {
+  explicit hill_sphere_rule(T f = T(1), T lookback_yr = T(0)) : factor(f), lookback(lookback_yr) {
     detail::require_finite("hill_sphere_rule", "factor", f);
     detail::require(f > T(0), "hill_sphere_rule", "factor", f, "must be > 0");
+    detail::require_finite("hill_sphere_rule", "lookback", lookback_yr);
+    detail::require(lookback_yr >= T(0), "hill_sphere_rule", "lookback", lookback_yr, "must be >= 0 (yr)");
   }
 
   void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out,
@@ -78,9 +90,20 @@ struct hill_sphere_rule {
       if (!(rh > T(0))) continue;
       const T rh2 = rh * rh;
       const T bx = field.position[b].x(), by = field.position[b].y(), bz = field.position[b].z();
+      const bool track = lookback > T(0) && b < field.velocity.size();
+      const T bvx = track ? field.velocity[b].x() : T(0), bvy = track ? field.velocity[b].y() : T(0),
+              bvz = track ? field.velocity[b].z() : T(0);
       for (std::size_t i = 0; i < p.n; ++i) {
         const T dx = p.x[i] - bx, dy = p.y[i] - by, dz = p.z[i] - bz;
-        const bool inside = dx * dx + dy * dy + dz * dz < rh2;
+        const T d2 = dx * dx + dy * dy + dz * dz;
+        bool inside = d2 < rh2;
+        if (track && !inside) {
+          const T wx = p.vx[i] - bvx, wy = p.vy[i] - bvy, wz = p.vz[i] - bvz;
+          const T w2 = wx * wx + wy * wy + wz * wz, dw = dx * wx + dy * wy + dz * wz;
+          // Closest approach at tau = -dw / w2 from now; in the past window if
+          // -lookback <= tau <= 0, i.e. 0 <= dw <= lookback w2.
+          if (w2 > T(0) && dw >= T(0) && dw <= lookback * w2) inside = d2 - dw * dw / w2 < rh2;
+        }
         if (inside && out[i] == removal_cause::none) out[i] = cause, body[i] = std::int32_t(b);
       }
     }
