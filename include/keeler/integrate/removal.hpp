@@ -93,18 +93,30 @@ struct hill_sphere_rule {
       const bool track = lookback > T(0) && b < field.velocity.size();
       const T bvx = track ? field.velocity[b].x() : T(0), bvy = track ? field.velocity[b].y() : T(0),
               bvz = track ? field.velocity[b].z() : T(0);
-      for (std::size_t i = 0; i < p.n; ++i) {
-        const T dx = p.x[i] - bx, dy = p.y[i] - by, dz = p.z[i] - bz;
-        const T d2 = dx * dx + dy * dy + dz * dz;
-        bool inside = d2 < rh2;
-        if (track && !inside) {
+      // Selects, not branches, in both loops: they vectorize.
+      const std::int32_t bi = std::int32_t(b);
+      if (track) {
+        for (std::size_t i = 0; i < p.n; ++i) {
+          const T dx = p.x[i] - bx, dy = p.y[i] - by, dz = p.z[i] - bz;
           const T wx = p.vx[i] - bvx, wy = p.vy[i] - bvy, wz = p.vz[i] - bvz;
+          const T d2 = dx * dx + dy * dy + dz * dz;
           const T w2 = wx * wx + wy * wy + wz * wz, dw = dx * wx + dy * wy + dz * wz;
           // Closest approach at tau = -dw / w2 from now; in the past window if
           // -lookback <= tau <= 0, i.e. 0 <= dw <= lookback w2.
-          if (w2 > T(0) && dw >= T(0) && dw <= lookback * w2) inside = d2 - dw * dw / w2 < rh2;
+          const bool in_window = (dw >= T(0)) & (dw <= lookback * w2) & (w2 > T(0));
+          const T dmin2 = d2 - dw * dw / (w2 > T(0) ? w2 : T(1));
+          const bool inside = (d2 < rh2) | (in_window & (dmin2 < rh2));
+          const bool set = inside & (out[i] == removal_cause::none);
+          out[i] = set ? cause : out[i];
+          body[i] = set ? bi : body[i];
         }
-        if (inside && out[i] == removal_cause::none) out[i] = cause, body[i] = std::int32_t(b);
+      } else {
+        for (std::size_t i = 0; i < p.n; ++i) {
+          const T dx = p.x[i] - bx, dy = p.y[i] - by, dz = p.z[i] - bz;
+          const bool set = (dx * dx + dy * dy + dz * dz < rh2) & (out[i] == removal_cause::none);
+          out[i] = set ? cause : out[i];
+          body[i] = set ? bi : body[i];
+        }
       }
     }
   }
