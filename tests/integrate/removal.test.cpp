@@ -4,12 +4,21 @@
 
 #include <vector>
 
+namespace {
+// The star at the origin and a planet at (100, 0, 0), both at rest, R_H = 5.
+keeler::body_field_storage<> star_and_planet() {
+  keeler::body_field_storage<> s;
+  s.position = {{0, 0, 0}, {100, 0, 0}};
+  s.velocity = {{0, 0, 0}, {0, 0, 0}};
+  s.gm = {1, 1e-3};
+  s.hill = {0, 5};
+  return s;
+}
+}  // namespace
+
 TEST_CASE("removal rules flag by distance and Hill sphere, first rule wins", "[removal]") {
-  using keeler::vec3;
-  std::vector<vec3<>> pos{{0, 0, 0}, {100, 0, 0}}, vel{{0, 0, 0}, {0, 0, 0}};
-  std::vector<double> gm{1, 1e-3}, hill{0, 5};
-  keeler::body_field<> f;
-  f.position = pos, f.velocity = vel, f.gm = gm, f.hill_radius = hill;
+  const auto storage = star_and_planet();
+  const auto f = storage.view(0);
   // Particles: inside the Hill sphere; just outside it; beyond 1000; both.
   std::vector<double> x{103, 106, 1200, 0}, y{0, 0, 0, 0}, z{0, 0, 0, 0};
   const keeler::particle_view<> p{x.data(), y.data(), z.data(), x.data(), y.data(), z.data(), 4};
@@ -38,11 +47,8 @@ TEST_CASE("the Hill-sphere rule with lookback catches a passage between step end
   //  1: the same, but lookback 5 yr (the closest point is older) -> kept;
   //  2: x = 107 (closest 7 au > R_H) -> kept;
   //  3: x = 103, moving towards +y from y = -8 (closest approach still ahead) -> kept.
-  using keeler::vec3;
-  std::vector<vec3<>> pos{{0, 0, 0}, {100, 0, 0}}, vel{{0, 0, 0}, {0, 0, 0}};
-  std::vector<double> gm{1, 1e-3}, hill{0, 5};
-  keeler::body_field<> f;
-  f.position = pos, f.velocity = vel, f.gm = gm, f.hill_radius = hill;
+  const auto storage = star_and_planet();
+  const auto f = storage.view(0);
   std::vector<double> x{103, 103, 107, 103}, y{8, 8, 8, -8}, z(4, 0.0), vx(4, 0.0), vy(4, 1.0), vz(4, 0.0);
   auto run = [&](double lookback, std::size_t i) {
     keeler::removal_cause c = keeler::removal_cause::none;
