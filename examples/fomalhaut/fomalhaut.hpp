@@ -140,28 +140,16 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
 
 // ---- files -----------------------------------------------------------------
 
-/// Rows (id, x, y, z, vx, vy, vz).
+/// Rows (id, x, y, z, vx, vy, vz) in a .npy file (keeler::batch_rows).
 inline void write_batch(const fs::path& path, const keeler::particle_batch<>& b) {
-  std::vector<double> rows(b.size() * 7);
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const double r[7] = {double(b.id(i)), b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]};
-    for (int q = 0; q < 7; ++q) rows[i * 7 + std::size_t(q)] = r[q];
-  }
+  const auto rows = keeler::batch_rows(b);
   const fs::path tmp = path.string() + ".tmp";
-  keeler::write_npy(tmp.string(), rows, {b.size(), 7});
+  keeler::write_npy(tmp.string(), rows.data, rows.shape);
   fs::rename(tmp, path);  // atomic: a crash leaves the old file or the new one
 }
 
 inline keeler::particle_batch<> read_batch(const fs::path& path) {
-  const auto a = keeler::read_npy<double>(path.string());
-  if (a.shape.size() != 2 || a.shape[1] != 7)
-    throw keeler::file_error("'" + path.string() + "': expected rows of (id, x, y, z, vx, vy, vz)");
-  keeler::particle_batch<> b;
-  for (std::size_t i = 0; i < a.shape[0]; ++i) {
-    const double* r = &a.data[i * 7];
-    b.push_back(std::int64_t(r[0]), keeler::cartesian_state<>{{r[1], r[2], r[3]}, {r[4], r[5], r[6]}});
-  }
-  return b;
+  return keeler::batch_from_rows(keeler::read_npy<double>(path.string()));
 }
 
 // ---- Step 1 ----------------------------------------------------------------

@@ -72,12 +72,7 @@ checkpointed_run<T> run_wisdom_holman_checkpointed(
                           "' belongs to a run with other settings (dt, chunk_steps, particles, masses or "
                           "the caller's fingerprint): remove it or use another directory");
     run.steps = std::uint64_t(c->at("steps").data.at(0));
-    const auto& p = c->at("particles");
-    for (std::size_t i = 0; i < p.shape.at(0); ++i) {
-      const double* r = &p.data[i * 7];
-      run.particles.push_back(typename particle_batch<T>::id_type(r[0]),
-                              cartesian_state<T>{{T(r[1]), T(r[2]), T(r[3])}, {T(r[4]), T(r[5]), T(r[6])}});
-    }
+    run.particles = batch_from_rows<T>(c->at("particles"));
     const auto& b = c->at("planets");
     for (std::size_t i = 0; i < b.shape.at(0); ++i) {
       const double* r = &b.data[i * 7];
@@ -114,13 +109,7 @@ checkpointed_run<T> run_wisdom_holman_checkpointed(
     checkpoint c;
     c.arrays["fingerprint"] = {{fp.size()}, fp};
     c.arrays["steps"] = {{1}, {double(run.steps)}};
-    auto& p = c.arrays["particles"];
-    p.shape = {run.particles.size(), 7};
-    for (std::size_t i = 0; i < run.particles.size(); ++i)
-      for (double v : {double(run.particles.id(i)), double(run.particles.x()[i]), double(run.particles.y()[i]),
-                       double(run.particles.z()[i]), double(run.particles.vx()[i]), double(run.particles.vy()[i]),
-                       double(run.particles.vz()[i])})
-        p.data.push_back(v);
+    c.arrays["particles"] = batch_rows(run.particles);
     auto& b = c.arrays["planets"];
     b.shape = {run.planets.size(), 7};
     for (const auto& q : run.planets)
