@@ -18,23 +18,31 @@ namespace {
 using keeler_test::anchors;
 
 void run(benchmark::State& st, unsigned threads) {
-  const auto particles = anchors::particles(std::size_t(st.range(0)), 2026);
-  keeler::wisdom_holman<> wh(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}},
-                             particles, anchors::dt(), keeler::wh_default_removal(1000.0), {},
-                             keeler::wisdom_holman_options{threads, 256});
+  auto particles = anchors::particles(std::size_t(st.range(0)), 2026);
+  const double dt = anchors::dt();
+  keeler::wisdom_holman wh(keeler::nbody_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
+                           {.dt = dt, .threads = threads, .segment_steps = 256}, keeler::no_force{},
+                           keeler::hill_or_distance(1000.0));
   constexpr std::uint64_t steps_per_iteration = 256;
-  wh.step(steps_per_iteration);  // warm up: caches, first half kick
-  double elapsed = 0, particle_steps = 0;
+  double t = 0;
+  auto advance = [&] {
+    const auto s = wh.integrate(particles, t, t + steps_per_iteration * dt);
+    t += steps_per_iteration * dt;
+    return s;
+  };
+  advance();  // warm up: caches
+  double elapsed = 0, particle_steps = 0, universal = 0, steps = 0;
   for (auto _ : st) {
-    const double n = double(wh.size());
+    const double n = double(particles.size());
     const auto t0 = std::chrono::steady_clock::now();
-    wh.step(steps_per_iteration);
+    const auto s = advance();
     elapsed += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     particle_steps += n * steps_per_iteration;
+    universal += double(s.universal_drifts), steps += double(s.steps);
   }
   st.counters["ns_per_particle_step"] = elapsed / particle_steps;
-  st.counters["particles_left"] = double(wh.size());
-  st.counters["universal_per_step"] = double(wh.universal_drifts()) / double(wh.steps());
+  st.counters["particles_left"] = double(particles.size());
+  st.counters["universal_per_step"] = universal / steps;
 }
 
 void BM_wisdom_holman_step(benchmark::State& st) { run(st, 1); }

@@ -1,7 +1,8 @@
 // blowout_grain: dust grains released at rest relative to a parent body on a
 // circular orbit at 130 au about Fomalhaut (2.3 Msun), for several beta,
 // integrated with radiation pressure and Poynting-Robertson drag (keeler's
-// Bulirsch-Stoer, eps = 1e-10) for 10^4 yr.
+// Bulirsch-Stoer, eps = 1e-10) for 10^4 yr — all sizes in one batch and one
+// run, each grain with its own beta.
 //
 //   blowout_grain
 //
@@ -26,23 +27,25 @@ int main() {
   std::printf("# grain released from a circular parent at %.0f au, 2.3 Msun, %.0e yr with PR drag\n", R, t_end);
   std::printf("# %6s %10s %10s %10s %10s %10s %s\n", "beta", "e", "e_theory", "a_au", "a_theory", "PR_da_au",
               "status");
+  const double betas[] = {0.0, 0.05, 0.1, 0.2, 0.4, 0.6, 0.9};
+  keeler::particle_batch<> grains;
+  for (int k = 0; k < 7; ++k) grains.push_back(k, parent, betas[k]);
+  keeler::bulirsch_stoer bs(keeler::fixed_orbit_planets<>(gm, {}), {.eps_rel = 1e-10}, keeler::radiation_force<>{},
+                            keeler::hill_or_distance(3000.0));
+  bs.integrate(grains, 0.0, t_end);
   bool ok = true;
-  for (double beta : {0.0, 0.05, 0.1, 0.2, 0.4, 0.6, 0.9}) {
-    keeler::bulirsch_stoer_options<> o;
-    o.eps_rel = 1e-10;
-    keeler::bulirsch_stoer<double, keeler::radiation_force<>> bs(
-        keeler::fixed_orbit_planets<>(gm, {}), keeler::radiation_force<>(beta), keeler::wh_default_removal(3000.0), o);
-    keeler::particle_batch<> b;
-    b.push_back(0, parent);
-    bs.integrate(b, 0, t_end);
-    if (b.empty()) {
-      const auto& rec = bs.removals().front();
-      std::printf("  %6.2f %10s %10s %10s %10s %10s escaped: r = %.0f au at t = %.0f yr\n", beta, "-", "-", "-", "-", "-",
-                  rec.heliocentric.r.norm(), rec.t);
+  std::size_t left = 0;
+  for (int k = 0; k < 7; ++k) {
+    const double beta = betas[k];
+    if (left >= grains.size() || grains.id(left) != k) {  // removed: find its record
+      for (const auto& rec : bs.removals())
+        if (rec.id == k)
+          std::printf("  %6.2f %10s %10s %10s %10s %10s escaped: r = %.0f au at t = %.0f yr\n", rec.beta, "-", "-", "-",
+                      "-", "-", rec.heliocentric.r.norm(), rec.t);
       ok &= beta >= 0.5;
       continue;
     }
-    const auto el = keeler::grain_elements(b.state(0), beta, gm);
+    const auto el = keeler::grain_elements(grains, left++, gm);  // about G M (1 - beta)
     const double e_th = beta / (1 - beta), a_th = R / (1 - e_th);
     const bool bound = beta < 0.5;
     const double eta = gm * beta / keeler::constants::c, one_e2 = (1 - e_th) * (1 + e_th);

@@ -35,12 +35,11 @@ int main(int argc, char** argv) {
         2 * std::numbers::pi * u(rng));
     belt.push_back(k, keeler::state_from_elements(el, gm));
   }
-  keeler::wisdom_holman_options o;
-  o.threads = 2;
-  keeler::wisdom_holman<> wh(gm, {{gm_pl, planet}}, belt, 15000 * keeler::constants::day,
-                             keeler::wh_default_removal(1000.0), {}, o);
-  wh.integrate(t_end);
-  const auto left = wh.particles_heliocentric();
+  keeler::wisdom_holman wh(keeler::nbody_planets<>(gm, {{gm_pl, planet}}),
+                           {.dt = 15000 * keeler::constants::day, .threads = 2}, keeler::no_force{},
+                           keeler::hill_or_distance(1000.0));
+  auto left = belt;
+  wh.integrate(left, 0.0, t_end);
   int hist[10] = {};
   std::size_t inside = 0;
   double de = 0;

@@ -16,9 +16,14 @@ add_executable(keeler_tests
   forces/point_mass_gravity.test.cpp
   forces/radiation.test.cpp
   forces/fixed_orbits.test.cpp
+  forces/planetary_system.test.cpp
   integrate/removal.test.cpp
+  integrate/observer.test.cpp
   integrate/wisdom_holman.test.cpp
+  integrate/bulirsch_stoer_parts.test.cpp
   integrate/bulirsch_stoer.test.cpp
+  integrate/planet_ephemeris.test.cpp
+  integrate/integrator_contract.test.cpp
   integrate/ensemble.test.cpp
   secular/laplace_coefficients.test.cpp
   secular/laplace_lagrange.test.cpp
@@ -61,3 +66,22 @@ add_test(NAME consumers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(consumers PROPERTIES TIMEOUT 600)
+
+# Misuses of the templates are compile errors that say what is wrong: each
+# file compiles with -DKEELER_CORRECT and fails without it, with the message.
+function(keeler_compile_fail name expect)
+  add_test(NAME compile_fail_${name}
+    COMMAND ${CMAKE_COMMAND} -D CXX=${CMAKE_CXX_COMPILER}
+            -D SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${name}.cpp
+            -D "EXPECT=${expect}"
+            -D "INCLUDES=${PROJECT_SOURCE_DIR}/include;$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;>;${Boost_INCLUDE_DIRS}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/check.cmake)
+endfunction()
+keeler_compile_fail(gravity_twice_wisdom_holman "gravity is counted twice")
+keeler_compile_fail(gravity_twice_bulirsch_stoer "gravity is counted twice")
+keeler_compile_fail(velocity_dependent_without_opt_in "Wrap it as keeler::midpoint_kick")
+keeler_compile_fail(not_a_force_policy "is not a force policy")
+keeler_compile_fail(not_a_removal_rule "is not a removal rule")
+keeler_compile_fail(not_a_planetary_system "planetary_system")
+keeler_compile_fail(observer_without_times "observer")
+

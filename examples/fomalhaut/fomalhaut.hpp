@@ -10,17 +10,18 @@
 //  Step 2 (sec. 3.1.2): each survivor releases a grain with its position and
 //    velocity, for beta = 0, 0.00625, ..., 0.4; grains integrated with
 //    radiation pressure and PR drag (Bulirsch-Stoer, eps = 1e-8) for
-//    t_col = 10^5 yr; removed inside the Hill sphere or beyond 10^4 au.
+//    t_col = 10^5 yr; removed inside the Hill sphere or beyond 10^4 au. All
+//    eight beta are one batch and one run (each grain carries its beta).
 //  Step 3 (sec. 3.1.3): each grain's orbit (elements about G M (1 - beta))
 //    as a wire of 1000 segments on the eccentric grid (e = 0.11, a = 100-220
 //    au in 0.5 au steps): N_beta(a); tau from eq. linearcombo.
 //  Step 4 (sec. 3.1.4): the half-maximum radius of tau against K05's
 //    a_inner = 133 au, the edge's sharpness, the chaotic-zone coefficient.
 //
-// Step 1 runs in checkpointed chunks (default 10^6 yr) through
-// keeler::run_wisdom_holman_checkpointed: a resumed run is bitwise the same
-// as an uninterrupted one and a long run never loses more than the chunk in
-// progress.
+// Steps 1 and 2 run in checkpointed chunks (Step 1: 10^6 yr by default;
+// Step 2: t_col / 10) through keeler::run_checkpointed: a resumed run is
+// bitwise the same as an uninterrupted one and a long run never loses more
+// than the chunk in progress.
 #pragma once
 
 #include <keeler/keeler.hpp>
@@ -140,7 +141,7 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
 
 // ---- files -----------------------------------------------------------------
 
-/// Rows (id, x, y, z, vx, vy, vz) in a .npy file (keeler::batch_rows).
+/// Rows (id, x, y, z, vx, vy, vz, beta) in a .npy file (keeler::batch_rows).
 inline void write_batch(const fs::path& path, const keeler::particle_batch<>& b) {
   const auto rows = keeler::batch_rows(b);
   const fs::path tmp = path.string() + ".tmp";
@@ -162,12 +163,16 @@ struct step1_result {
   std::size_t chunks_run = 0;                ///< chunks computed by this call (0: all from files)
 };
 
-/// Step 1's removal: the Hill sphere and r > 1000 au (sec. 3.1.1).
-inline keeler::removal_rules<keeler::hill_sphere_rule<>, keeler::beyond_distance_rule<>> parents_removal(
-    const settings& s) {
-  return keeler::removal_rules<keeler::hill_sphere_rule<>, keeler::beyond_distance_rule<>>{
-      keeler::hill_sphere_rule<>{1.0, s.hill_within_step ? s.dt : 0.0},
-      keeler::beyond_distance_rule<>{s.r_max_parents}};
+/// The star and the planet at the start (periastron, varpi_pl = 0), to be
+/// integrated by the Wisdom-Holman map (for one planet: its Kepler orbit).
+inline keeler::nbody_planets<> planet_system(const model& m, const settings& s) {
+  return keeler::nbody_planets<>(gm_star(s), {{gm_planet(m), planet_start(m, s)}});
+}
+
+/// Step 1's removal: the Hill sphere (at step ends, or along each step's
+/// track) and r > 1000 au (sec. 3.1.1).
+inline keeler::hill_or_distance_removal<> parents_removal(const settings& s) {
+  return keeler::hill_or_distance(s.r_max_parents, s.hill_within_step ? s.dt : 0.0);
 }
 
 /// Step 1 with checkpoints in dir (keeler/integrate/ensemble.hpp): a call
@@ -175,44 +180,62 @@ inline keeler::removal_rules<keeler::hill_sphere_rule<>, keeler::beyond_distance
 /// chunks this call computes (for tests: an interrupted run).
 inline step1_result run_step1(const model& m, const settings& s, const fs::path& dir,
                               std::size_t max_chunks = std::size_t(-1)) {
-  const std::uint64_t total_steps = std::uint64_t(std::llround(s.t_age / s.dt));
-  const std::uint64_t chunk_steps = std::max<std::uint64_t>(1, std::uint64_t(std::llround(s.chunk / s.dt)));
-  keeler::wisdom_holman_options o;
-  o.threads = s.threads;
-  // The run's own fingerprint has dt, the chunk, N and the masses; the
-  // initial conditions' seed and the planet's orbit are added here.
-  const auto run = keeler::run_wisdom_holman_checkpointed(
-      gm_star(s), {{gm_planet(m), planet_start(m, s)}}, parents_start(m, s), s.dt, total_steps, chunk_steps,
-      dir / "step1", parents_removal(s), keeler::point_mass_gravity{}, o,
-      {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)}, max_chunks);
+  // A chunk of whole steps (10^6 yr is 24350 steps of 15000 d exactly).
+  const double chunk = std::max(1.0, std::round(s.chunk / s.dt)) * s.dt;
+  keeler::wisdom_holman wh(planet_system(m, s), {.dt = s.dt, .threads = s.threads}, keeler::no_force{},
+                           parents_removal(s));
+  // The run's own fingerprint has the integrator, dt, the masses, the span,
+  // the chunk and N; the initial conditions' seed and the planet's orbit
+  // are added here.
+  const auto run = keeler::run_checkpointed(
+      wh, parents_start(m, s), 0.0, s.t_age,
+      {.dir = dir / "step1",
+       .chunk = chunk,
+       .fingerprint = {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)},
+       .max_chunks = max_chunks});
   step1_result r;
   r.survivors = run.particles;
-  r.planet = run.planets.at(0).heliocentric;
+  r.planet = wh.system().planet(0).heliocentric;
   r.removals = run.removals;
-  r.t = run.time(s.dt);
+  r.t = run.t;
   r.chunks_run = run.chunks_run;
   return r;
 }
 
 // ---- Step 2 ----------------------------------------------------------------
 
-/// Grains released from the parents with their positions and velocities,
-/// integrated for t_col with radiation pressure and PR drag (beta) and the
-/// planet on its fixed orbit from its state at release.
-inline keeler::particle_batch<> run_step2(const model& m, const settings& s,
-                                          const keeler::particle_batch<>& parents,
-                                          const keeler::cartesian_state<>& planet, double beta,
-                                          std::vector<keeler::removal_record<>>* removed = nullptr) {
-  keeler::bulirsch_stoer_options<> o;
-  o.eps_rel = s.eps;
-  o.threads = s.threads;
-  keeler::bulirsch_stoer<double, keeler::radiation_force<>> bs(
-      keeler::fixed_orbit_planets<>(gm_star(s), {{gm_planet(m), planet}}), keeler::radiation_force<>(beta),
-      keeler::wh_default_removal(s.r_max_grains), o);
-  auto grains = parents;
-  bs.integrate(grains, 0.0, s.t_col);
-  if (removed) *removed = bs.removals();
-  return grains;
+/// The grain of parent i for beta index k: id = parent id * 100 + k.
+inline std::int64_t grain_id(std::int64_t parent, std::size_t k) { return parent * 100 + std::int64_t(k); }
+inline std::size_t beta_index(std::int64_t grain) { return std::size_t(grain % 100); }
+
+/// Grains released from the parents with their positions and velocities, one
+/// per parent and beta (each grain carries its beta), integrated together
+/// for t_col with radiation pressure and PR drag and the planet on its fixed
+/// orbit from its state at release; checkpointed in dir / "step2".
+inline keeler::particle_batch<> run_step2(const model& m, const settings& s, const keeler::particle_batch<>& parents,
+                                          const keeler::cartesian_state<>& planet, const std::vector<double>& beta_list,
+                                          const fs::path& dir, std::vector<keeler::removal_record<>>* removed = nullptr) {
+  keeler::particle_batch<> grains;
+  grains.reserve(parents.size() * beta_list.size());
+  for (std::size_t k = 0; k < beta_list.size(); ++k)
+    for (std::size_t i = 0; i < parents.size(); ++i)
+      grains.push_back(grain_id(parents.id(i), k), parents.state(i), beta_list[k]);
+  keeler::bulirsch_stoer bs(keeler::fixed_orbit_planets<>(gm_star(s), {{gm_planet(m), planet}}),
+                            {.eps_rel = s.eps, .threads = s.threads}, keeler::radiation_force<>{},
+                            keeler::hill_or_distance(s.r_max_grains));
+  std::vector<double> fp = {double(s.seed), double(parents.size()), s.eps};
+  fp.insert(fp.end(), beta_list.begin(), beta_list.end());
+  const auto run = keeler::run_checkpointed(bs, grains, 0.0, s.t_col, {.dir = dir / "step2", .chunk = s.t_col / 10, .fingerprint = fp});
+  if (removed) *removed = run.removals;
+  return run.particles;
+}
+
+/// The grains of one beta (index k) of a Step 2 batch.
+inline keeler::particle_batch<> grains_of(const keeler::particle_batch<>& all, std::size_t k) {
+  keeler::particle_batch<> out;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (beta_index(all.id(i)) == k) out.push_back(all, i);
+  return out;
 }
 
 // ---- Steps 3 and 4 ---------------------------------------------------------
@@ -221,13 +244,11 @@ inline keeler::eccentric_grid<> grid(const settings& s) {
   return keeler::eccentric_grid<>(s.e_grid, 0.0, s.grid_a0, s.grid_a1, s.grid_da);
 }
 
-/// N_beta(a): the grains' wires (elements about G M (1 - beta)) binned on the
-/// eccentric grid, per unit area (sec. 3.1.3).
-inline std::vector<double> surface_density(const settings& s, const keeler::particle_batch<>& grains,
-                                           double beta) {
+/// N_beta(a): the grains' wires (elements about G M (1 - beta), each grain's
+/// own beta) binned on the eccentric grid, per unit area (sec. 3.1.3).
+inline std::vector<double> surface_density(const settings& s, const keeler::particle_batch<>& grains) {
   keeler::wire_binner<> wb(grid(s), s.segments);
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    wb.add(keeler::grain_elements(grains.state(i), beta, gm_star(s)));
+  wb.add(grains, gm_star(s));
   return wb.surface_density();
 }
 

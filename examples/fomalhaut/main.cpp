@@ -156,8 +156,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   r.t_step1 = seconds_since(t0);
   r.survivors = s1.survivors.size();
   write_batch(dir / "parents.npy", s1.survivors);
-  if (s1.chunks_run > 0)  // new parents: earlier grains are stale
-    for (double beta : betas) fs::remove(dir / fmt(beta, "grains_beta%g.npy"));
+  if (s1.chunks_run > 0) fs::remove_all(dir / "step2");  // new parents: earlier grains are stale
   std::cout << "Step 1: " << r.survivors << " of " << s.particles << " parents stable after " << s1.t
             << " yr (" << fmt(r.t_step1, "%.1f") << " s" << (s1.chunks_run == 0 ? ", from checkpoint" : "")
             << ")\n";
@@ -171,21 +170,16 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     }
     r.inclination_raised = r.survivors ? double(raised) / double(r.survivors) : 0.0;
   }
-  // Steps 2 and 3.
+  // Steps 2 and 3: all beta in one run, then each beta's wires.
   t0 = std::chrono::steady_clock::now();
+  const auto all_grains = run_step2(m, s, s1.survivors, s1.planet, std::vector<double>(betas.begin(), betas.end()), dir);
   std::vector<keeler::beta_profile<double>> profiles;
   for (std::size_t k = 0; k < betas.size(); ++k) {
     const double beta = betas[k];
-    const fs::path f = dir / fmt(beta, "grains_beta%g.npy");
-    keeler::particle_batch<> grains;
-    if (fs::exists(f)) {
-      grains = read_batch(f);
-    } else {
-      grains = run_step2(m, s, s1.survivors, s1.planet, beta);
-      write_batch(f, grains);
-    }
+    const auto grains = grains_of(all_grains, k);
+    write_batch(dir / fmt(beta, "grains_beta%g.npy"), grains);
     r.grains[k] = grains.size();
-    profiles.push_back({beta, surface_density(s, grains, beta)});
+    profiles.push_back({beta, surface_density(s, grains)});
   }
   r.t_step2 = seconds_since(t0);
   std::cout << "Step 2: grains left after " << s.t_col << " yr per beta:";

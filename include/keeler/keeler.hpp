@@ -15,10 +15,14 @@
 #include <keeler/disk/wire_binning.hpp>
 #include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/forces/force.hpp>
+#include <keeler/forces/planetary_system.hpp>
 #include <keeler/forces/point_mass_gravity.hpp>
 #include <keeler/forces/radiation.hpp>
 #include <keeler/integrate/bulirsch_stoer.hpp>
+#include <keeler/integrate/bulirsch_stoer_parts.hpp>
 #include <keeler/integrate/ensemble.hpp>
+#include <keeler/integrate/observer.hpp>
+#include <keeler/integrate/planet_ephemeris.hpp>
 #include <keeler/integrate/removal.hpp>
 #include <keeler/integrate/wisdom_holman.hpp>
 #include <keeler/io/checkpoint.hpp>

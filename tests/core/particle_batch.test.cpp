@@ -42,3 +42,29 @@ TEST_CASE("push_back rejects a non-finite state, naming the component", "[partic
                     "particle_batch::push_back: r.y = nan must be finite");
   CHECK(b.empty());
 }
+
+TEST_CASE("each particle's beta travels with it", "[particle_batch]") {
+  keeler::particle_batch<> b;
+  for (int i = 0; i < 10; ++i) b.push_back(i, {1.0 * i, 0, 0}, {0, 1, 0}, 0.05 * i);
+  CHECK(b.beta()[3] == 0.15000000000000002);
+  CHECK(b.any_beta());
+  b.assign(3, keeler::cartesian_state<>{{7, 7, 7}, {1, 1, 1}});
+  CHECK(b.beta()[3] == 0.05 * 3);  // a new state keeps the particle's beta
+  b.remove_if([&](std::size_t i) { return b.id(i) % 2 == 0; });
+  REQUIRE(b.size() == 5);
+  for (std::size_t i = 0; i < b.size(); ++i) CHECK(b.beta()[i] == 0.05 * double(b.id(i)));
+  keeler::particle_batch<> c;
+  c.push_back(b, 2);
+  CHECK(c.id(0) == b.id(2));
+  CHECK(c.beta()[0] == b.beta()[2]);
+  CHECK(c.position(0) == b.position(2));
+  CHECK(reinterpret_cast<std::uintptr_t>(b.beta()) % 64 == 0);
+  keeler::particle_batch<> d;
+  d.push_back(1, {1, 0, 0}, {0, 1, 0});
+  CHECK_FALSE(d.any_beta());
+  CHECK_THROWS_WITH(d.push_back(2, {1, 0, 0}, {0, 1, 0}, -0.1),
+                    "particle_batch::push_back: beta = -0.10000000000000001 must be >= 0 (radiation pressure / gravity)");
+  CHECK_THROWS_WITH(d.push_back(2, {1, 0, 0}, {0, 1, 0}, std::numeric_limits<double>::infinity()),
+                    "particle_batch::push_back: beta = inf must be finite");
+  CHECK(d.size() == 1);
+}

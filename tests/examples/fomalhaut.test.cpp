@@ -90,16 +90,20 @@ TEST_CASE("Fomalhaut Steps 1-4 at small scale: the 1 M_J planet puts the edge at
   s.t_col = 1e4;
   s.threads = 2;
   const auto& m = model_1mj();
-  const auto s1 = fomalhaut::run_step1(m, s, fresh_dir("small"));
+  const auto dir = fresh_dir("small");
+  const auto s1 = fomalhaut::run_step1(m, s, dir);
   // Stable share after 10^6 yr above the paper's after 10^8 yr (41.9%): the
   // chaotic zone keeps emptying.
   CHECK(double(s1.survivors.size()) / double(s.particles) > 0.419);
+  const std::vector<double> betas(fomalhaut::betas.begin(), fomalhaut::betas.end());
+  const auto all = fomalhaut::run_step2(m, s, s1.survivors, s1.planet, betas, dir);
   std::vector<keeler::beta_profile<double>> profiles;
-  for (double beta : fomalhaut::betas) {
-    const auto grains = fomalhaut::run_step2(m, s, s1.survivors, s1.planet, beta);
+  for (std::size_t k = 0; k < betas.size(); ++k) {
+    const auto grains = fomalhaut::grains_of(all, k);
     // "few if any dust particles are discarded" (sec. 3.1.2) below 10 M_J.
     CHECK(double(grains.size()) >= 0.99 * double(s1.survivors.size()));
-    profiles.push_back({beta, fomalhaut::surface_density(s, grains, beta)});
+    for (std::size_t i = 0; i < grains.size(); ++i) REQUIRE(grains.beta()[i] == betas[k]);
+    profiles.push_back({betas[k], fomalhaut::surface_density(s, grains)});
   }
   const auto edge = fomalhaut::measure_edge(m, s, keeler::optical_depth(profiles, s.q));
   WARN("small-scale 1 M_J run: " << s1.survivors.size() << " of 2000 stable after 1e6 yr; a_half = "

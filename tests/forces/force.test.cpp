@@ -1,17 +1,90 @@
 #include <keeler/forces/force.hpp>
 
+#include <keeler/forces/point_mass_gravity.hpp>
+#include <keeler/forces/radiation.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <vector>
 
-TEST_CASE("an empty force_sum adds nothing and is not velocity dependent", "[forces]") {
-  STATIC_REQUIRE_FALSE(keeler::force_sum<>::velocity_dependent);
+namespace {
+// A position-only push along +x, and a velocity-dependent drag along x.
+struct push {
+  static constexpr bool velocity_dependent = false;
+  double g;
+  void add_acceleration(const keeler::body_field<>&, const keeler::particle_view<>& p,
+                        const keeler::acceleration_view<>& a) const {
+    for (std::size_t i = 0; i < p.n; ++i) a.ax[i] += g;
+  }
+};
+struct drag {
+  static constexpr bool velocity_dependent = true;
+  double k;
+  void add_acceleration(const keeler::body_field<>&, const keeler::particle_view<>& p,
+                        const keeler::acceleration_view<>& a) const {
+    for (std::size_t i = 0; i < p.n; ++i) a.ax[i] -= k * p.vx[i];
+  }
+};
+struct not_a_policy {
+  double k;
+};
+
+struct one_particle {
+  double x = 2, y = 0, z = 0, vx = 1, vy = 0, vz = 0, beta = 0.3, ax = 0, ay = 0, az = 0;
+  keeler::particle_view<> view() const { return {&x, &y, &z, &vx, &vy, &vz, &beta, 1}; }
+  keeler::acceleration_view<> accel() { return {&ax, &ay, &az, 1}; }
+};
+}  // namespace
+
+TEST_CASE("force policies: the concept and what a sum declares", "[forces]") {
+  STATIC_REQUIRE(keeler::force_policy<push>);
+  STATIC_REQUIRE(keeler::force_policy<keeler::radiation_force<>>);
+  STATIC_REQUIRE(keeler::force_policy<keeler::no_force>);
+  STATIC_REQUIRE_FALSE(keeler::force_policy<not_a_policy>);
+  using sum = keeler::force_sum<push, drag>;
+  STATIC_REQUIRE(sum::velocity_dependent);
+  STATIC_REQUIRE_FALSE(keeler::force_sum<push>::velocity_dependent);
+  STATIC_REQUIRE_FALSE(keeler::no_force::velocity_dependent);
+  // Gravity is the integrators' own; a sum that contains it says so.
+  STATIC_REQUIRE(keeler::system_gravity_v<keeler::point_mass_gravity>);
+  STATIC_REQUIRE(keeler::system_gravity_v<keeler::force_sum<push, keeler::point_mass_gravity>>);
+  STATIC_REQUIRE_FALSE(keeler::system_gravity_v<sum>);
+  // beta and the central fraction come only with a term that has them.
+  STATIC_REQUIRE(keeler::uses_beta_v<keeler::force_sum<push, keeler::radiation_force<>>>);
+  STATIC_REQUIRE_FALSE(keeler::uses_beta_v<sum>);
+  STATIC_REQUIRE(keeler::has_central_part_v<keeler::force_sum<drag, keeler::radiation_force<>>>);
+  STATIC_REQUIRE_FALSE(keeler::has_central_part_v<sum>);
+  // The opt-in wrapper keeps what its policy declares.
+  STATIC_REQUIRE(keeler::midpoint_kick_accepted_v<keeler::midpoint_kick<drag>>);
+  STATIC_REQUIRE_FALSE(keeler::midpoint_kick_accepted_v<drag>);
+  STATIC_REQUIRE(keeler::midpoint_kick<keeler::radiation_force<>>::uses_beta);
+  STATIC_REQUIRE(keeler::has_central_part_v<keeler::midpoint_kick<keeler::radiation_force<>>>);
+}
+
+TEST_CASE("force_sum adds its terms; the parts split them by velocity dependence", "[forces]") {
   keeler::body_field<> f;
-  double x = 1, ax = 3;
-  keeler::force_sum<>{}.add_acceleration(f, keeler::particle_view<>{&x, &x, &x, &x, &x, &x, 1},
-                                         keeler::acceleration_view<>{&ax, &ax, &ax, 1});
-  CHECK(ax == 3);
-  std::vector<double> gm{1, 2, 3};
-  f.gm = gm;
-  CHECK(f.size() == 3);
+  const keeler::force_sum<push, drag> sum{push{0.25}, drag{0.5}};
+  one_particle p;
+  sum.add_acceleration(f, p.view(), p.accel());
+  CHECK(p.ax == 0.25 - 0.5);
+  one_particle q;
+  keeler::detail::add_acceleration_part<false>(sum, f, q.view(), q.accel());
+  CHECK(q.ax == 0.25);
+  one_particle r;
+  keeler::detail::add_acceleration_part<true>(keeler::midpoint_kick<keeler::force_sum<push, drag>>{sum}, f,
+                                              r.view(), r.accel());
+  CHECK(r.ax == -0.5);
+  one_particle s;
+  keeler::detail::add_acceleration_part<true>(push{1}, f, s.view(), s.accel());  // a single position-only term
+  CHECK(s.ax == 0);
+}
+
+TEST_CASE("the central fraction of a sum is the sum of its terms'", "[forces]") {
+  // radiation_force declares phi = beta once; two of them would cancel
+  // twice as much of the star's pull.
+  const keeler::force_sum<keeler::radiation_force<>, drag, keeler::radiation_force<>> sum;
+  one_particle p;
+  double phi = 0.1;
+  sum.add_central_fraction(p.view(), &phi);
+  CHECK(phi == Approx(0.1 + 2 * 0.3).epsilon(1e-15));
 }

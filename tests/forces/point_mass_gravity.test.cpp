@@ -1,5 +1,7 @@
 #include <keeler/forces/point_mass_gravity.hpp>
 
+#include <keeler/core/constants.hpp>
+
 #include "test_helpers.hpp"
 
 #include <catch2/catch.hpp>
@@ -19,7 +21,7 @@ TEST_CASE("point-mass gravity: direct terms, Kepler term and indirect term", "[f
   f.gm = gm;
   f.hill_radius = hill;
   std::vector<double> x{3, 12}, y{4, 0}, z{0, 0}, zero{0, 0}, ax(2, 0), ay(2, 0), az(2, 0);
-  const keeler::particle_view<> p{x.data(), y.data(), z.data(), zero.data(), zero.data(), zero.data(), 2};
+  const keeler::particle_view<> p{x.data(), y.data(), z.data(), zero.data(), zero.data(), zero.data(), zero.data(), 2};
   const keeler::acceleration_view<> a{ax.data(), ay.data(), az.data(), 2};
   keeler::point_mass_gravity{}.add_acceleration(f, p, a);
   // Particle 0 at (3, 4, 0): star pulls with 1/25 toward -r_hat; planet at
@@ -39,27 +41,42 @@ TEST_CASE("point-mass gravity: direct terms, Kepler term and indirect term", "[f
   CHECK(std::abs(ay[1]) < 1e-18);
 }
 
-namespace {
-struct drag {
-  static constexpr bool velocity_dependent = true;
-  double k;
-  void add_acceleration(const keeler::body_field<>&, const keeler::particle_view<>& p,
-                        const keeler::acceleration_view<>& a) const {
-    for (std::size_t i = 0; i < p.n; ++i) a.ax[i] -= k * p.vx[i];
+TEST_CASE("point-mass kernel: bodies per particle (lanes) and shared bodies agree", "[forces]") {
+  // Bulirsch-Stoer's lanes give each particle its own planet positions; the
+  // Wisdom-Holman kick shares them. With the same positions in every lane
+  // and the indirect term from 1/r_p^3 per lane, the lane loops must equal
+  // the shared pass (five planets: two groups) with the frame acceleration
+  // c = sum G m r_p / r_p^3 and the star as a body at the origin.
+  constexpr std::size_t n = 8;
+  const double gm_star = 2.3 * keeler::constants::G;
+  std::vector<vec3<>> planets{{100, 5, 1}, {-50, 80, -2}, {30, -140, 0.5}, {200, 10, 3}, {-7, -9, 1}};
+  std::vector<double> pgm{1e-3, 2e-4, 5e-5, 3e-3, 1e-6};
+  std::vector<double> x(n), y(n), z(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = 120 + 3.0 * i, y[i] = -40 + 11.0 * i, z[i] = 0.1 * i;
+  // Lane form: the star, then each planet with its indirect term.
+  std::vector<double> ax(n), ay(n), az(n);
+  keeler::detail::lane_star<n>(gm_star, x.data(), y.data(), z.data(), ax.data(), ay.data(), az.data());
+  for (std::size_t j = 0; j < 5; ++j) {
+    std::vector<double> px(n, planets[j].x()), py(n, planets[j].y()), pz(n, planets[j].z()),
+        q(n, 1 / std::pow(planets[j].norm(), 3));
+    keeler::detail::lane_planet<n>(pgm[j], x.data(), y.data(), z.data(), px.data(), py.data(), pz.data(), q.data(),
+                                   ax.data(), ay.data(), az.data());
   }
-};
-}  // namespace
-
-TEST_CASE("force_sum adds its terms and knows velocity dependence", "[forces]") {
-  STATIC_REQUIRE_FALSE(keeler::point_mass_gravity::velocity_dependent);
-  STATIC_REQUIRE(keeler::force_sum<keeler::point_mass_gravity, drag>::velocity_dependent);
-  std::vector<vec3<>> pos{{0, 0, 0}}, vel{{0, 0, 0}};
-  std::vector<double> gm{1.0}, hill{0};
-  keeler::body_field<> f;
-  f.position = pos, f.velocity = vel, f.gm = gm, f.hill_radius = hill;
-  double x = 2, y = 0, z = 0, vx = 1, vy = 0, vz = 0, ax = 0, ay = 0, az = 0;
-  keeler::force_sum<keeler::point_mass_gravity, drag> sum{keeler::point_mass_gravity{}, drag{0.5}};
-  sum.add_acceleration(f, keeler::particle_view<>{&x, &y, &z, &vx, &vy, &vz, 1},
-                       keeler::acceleration_view<>{&ax, &ay, &az, 1});
-  CHECK(ax == Approx(-0.25 - 0.5));
+  // Shared form through a heliocentric field (star at the origin as body 0).
+  keeler::body_field_storage<> s;
+  s.position.push_back(vec3<>::Zero()), s.gm.push_back(gm_star);
+  for (std::size_t j = 0; j < 5; ++j) {
+    s.position.push_back(planets[j]), s.gm.push_back(pgm[j]);
+    s.frame_acceleration += pgm[j] / std::pow(planets[j].norm(), 3) * planets[j];
+  }
+  s.velocity.assign(6, vec3<>::Zero()), s.hill.assign(6, 0.0);
+  std::vector<double> bx(n, 0.0), by(n, 0.0), bz(n, 0.0), zero(n, 0.0);
+  keeler::point_mass_gravity{}.add_acceleration(
+      s.view(0), keeler::particle_view<>{x.data(), y.data(), z.data(), zero.data(), zero.data(), zero.data(), zero.data(), n},
+      keeler::acceleration_view<>{bx.data(), by.data(), bz.data(), n});
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    worst = std::max(worst, keeler_test::rel_err(vec3<>(ax[i], ay[i], az[i]), vec3<>(bx[i], by[i], bz[i])));
+  // The two sum the same terms in another order: a few ulp of |a|.
+  CHECK(worst < 16 * keeler_test::eps<double>);
 }

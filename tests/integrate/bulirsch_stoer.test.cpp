@@ -1,5 +1,8 @@
 #include <keeler/integrate/bulirsch_stoer.hpp>
 
+#include <keeler/forces/fixed_orbits.hpp>
+#include <keeler/forces/radiation.hpp>
+#include <keeler/integrate/observer.hpp>
 #include <keeler/integrate/wisdom_holman.hpp>
 
 #include "support/anchors_system.hpp"
@@ -10,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 
 using keeler::cartesian_state;
@@ -18,13 +22,18 @@ using keeler_test::anchors;
 constexpr double pi = std::numbers::pi;
 
 namespace {
-using bs_grav = keeler::bulirsch_stoer<double, keeler::force_sum<>, keeler::no_removal>;
+using fixed = keeler::fixed_orbit_planets<>;
+using bs_grav = keeler::bulirsch_stoer<fixed>;
+using bs_rad = keeler::bulirsch_stoer<fixed, keeler::radiation_force<>>;
 
 bs_grav make(double gm_star, std::vector<keeler::massive_body<>> planets, double eps, unsigned threads = 1) {
-  keeler::bulirsch_stoer_options<> o;
-  o.eps_rel = eps;
-  o.threads = threads;
-  return bs_grav(keeler::fixed_orbit_planets<>(gm_star, std::move(planets)), {}, {}, o);
+  return bs_grav(fixed(gm_star, std::move(planets)), {.eps_rel = eps, .threads = threads});
+}
+fixed anchors_system() { return fixed(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}); }
+keeler::particle_batch<> with_beta(const keeler::particle_batch<>& b, double beta) {
+  keeler::particle_batch<> out;
+  for (std::size_t i = 0; i < b.size(); ++i) out.push_back(b.id(i), b.state(i), beta);
+  return out;
 }
 }  // namespace
 
@@ -109,10 +118,9 @@ TEST_CASE("gravity only: Bulirsch-Stoer and Wisdom-Holman at small dt agree", "[
   auto ref = start;
   bs.integrate(ref, 0, 1e4);
   auto wh_diff = [&](double dt) {
-    keeler::wisdom_holman<double, keeler::point_mass_gravity, keeler::no_removal> wh(
-        anchors::gm_star(), {{anchors::gm_planet(), pl}}, start, dt);
-    wh.integrate(1e4);
-    const auto p = wh.particles_heliocentric();
+    keeler::wisdom_holman wh(keeler::nbody_planets<>(anchors::gm_star(), {{anchors::gm_planet(), pl}}), {.dt = dt});
+    auto p = start;
+    wh.integrate(p, 0, 1e4);
     double worst = 0;
     for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, keeler_test::rel_err(p.position(i), ref.position(i)));
     return worst;
@@ -124,15 +132,12 @@ TEST_CASE("gravity only: Bulirsch-Stoer and Wisdom-Holman at small dt agree", "[
 }
 
 TEST_CASE("Bulirsch-Stoer: thread count and particle order change nothing", "[bulirsch_stoer]") {
-  auto start = anchors::particles(40, 9);
+  const auto start = with_beta(anchors::particles(40, 9), 0.1);
   keeler::particle_batch<> reversed;
-  for (std::size_t i = start.size(); i-- > 0;) reversed.push_back(start.id(i), start.state(i));
+  for (std::size_t i = start.size(); i-- > 0;) reversed.push_back(start, i);
   auto run = [&](keeler::particle_batch<> b, unsigned threads) {
-    keeler::bulirsch_stoer_options<> o;
-    o.threads = threads;
-    keeler::bulirsch_stoer<double, keeler::radiation_force<>> bs(
-        keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
-        keeler::radiation_force<>(0.1), keeler::wh_default_removal(1000.0), o);
+    keeler::bulirsch_stoer bs(anchors_system(), {.threads = threads}, keeler::radiation_force<>{},
+                              keeler::hill_or_distance(1000.0));
     bs.integrate(b, 0, 2000);
     return b;
   };
@@ -148,11 +153,9 @@ TEST_CASE("Bulirsch-Stoer: thread count and particle order change nothing", "[bu
 }
 
 TEST_CASE("Bulirsch-Stoer removes particles past r_max", "[bulirsch_stoer]") {
-  keeler::bulirsch_stoer<double, keeler::radiation_force<>> bs(
-      keeler::fixed_orbit_planets<>(anchors::gm_star(), {}), keeler::radiation_force<>(0.7),
-      keeler::wh_default_removal(1000.0));
+  keeler::bulirsch_stoer bs(fixed(anchors::gm_star(), {}), {}, keeler::radiation_force<>{}, keeler::hill_or_distance(1000.0));
   keeler::particle_batch<> b;
-  b.push_back(5, cartesian_state<>{{130, 0, 0}, {0, std::sqrt(anchors::gm_star() / 130), 0}});  // unbound at beta 0.7
+  b.push_back(5, cartesian_state<>{{130, 0, 0}, {0, std::sqrt(anchors::gm_star() / 130), 0}}, 0.7);  // unbound at beta 0.7
   bs.integrate(b, 0, 1e5);
   CHECK(b.empty());
   REQUIRE(bs.removals().size() == 1);
@@ -161,48 +164,45 @@ TEST_CASE("Bulirsch-Stoer removes particles past r_max", "[bulirsch_stoer]") {
   // r_max (steps out there are tens of au long).
   CHECK(bs.removals()[0].heliocentric.r.norm() > 1000);
   CHECK(bs.removals()[0].heliocentric.r.norm() < 1500);
+  CHECK(bs.removals()[0].beta == 0.7);
 }
 
 TEST_CASE("invalid Bulirsch-Stoer input throws naming the value", "[bulirsch_stoer]") {
-  keeler::bulirsch_stoer_options<> o;
-  o.eps_rel = 0;
-  CHECK_THROWS_WITH(bs_grav(keeler::fixed_orbit_planets<>(1.0, {}), {}, {}, o), "bulirsch_stoer: eps_rel = 0 must be > 0");
+  CHECK_THROWS_WITH(bs_grav(fixed(1.0, {}), {.eps_rel = 0}), "bulirsch_stoer: eps_rel = 0 must be > 0");
+  CHECK_THROWS_WITH(bs_grav(fixed(1.0, {}), {.max_columns = 2}), "bulirsch_stoer: max_columns = 2 must be in [3, 12]");
   auto bs = make(1.0, {}, 1e-8);
   keeler::particle_batch<> b;
   b.push_back(0, cartesian_state<>{{1, 0, 0}, {0, 1, 0}});
   b.vx()[0] = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(bs.integrate(b, 0, 1), "bulirsch_stoer::integrate: v.x = nan must be finite");
+  // A grain with beta but no force that reads it.
+  keeler::particle_batch<> g;
+  g.push_back(3, cartesian_state<>{{1, 0, 0}, {0, 1, 0}}, 0.1);
+  CHECK_THROWS_WITH(bs.integrate(g, 0, 1), Catch::Contains("particle id 3 has beta = 0.10000000000000001"));
 }
 
 TEST_CASE("radiation in the Wisdom-Holman map against Bulirsch-Stoer", "[bulirsch_stoer][wisdom_holman]") {
   // Grains with beta = 0.05 released from ANCHORS parents at a >= 135 au, the
   // radial pressure folded into the drift (GM (1 - beta)), PR drag and the
   // planet in the kick, over 10^4 yr; the reference is BS at eps = 1e-12
-  // with the same forces. The WH error must be second order in dt (the
-  // velocity-dependent PR drag is ~1e-5 of gravity, so its first-order
-  // treatment in the kick does not show) and of the size of the gravity-only
-  // error (docs/wisdom_holman.md).
+  // with the same forces. The WH error must be second order in dt (PR drag
+  // by the midpoint kick) and of the size of the gravity-only error
+  // (docs/wisdom_holman.md).
   const double beta = 0.05;
   const auto all = anchors::particles(60, 12);
   keeler::particle_batch<> start;
   for (std::size_t i = 0; i < all.size() && start.size() < 6; ++i)
-    if (keeler::elements_from_state(all.state(i), anchors::gm_star()).a >= 135) start.push_back(all.id(i), all.state(i));
+    if (keeler::elements_from_state(all.state(i), anchors::gm_star()).a >= 135) start.push_back(all.id(i), all.state(i), beta);
   const auto pl = anchors::planet();
-  keeler::bulirsch_stoer_options<> o;
-  o.eps_rel = 1e-12;
-  keeler::bulirsch_stoer<double, keeler::radiation_force<>, keeler::no_removal> bs(
-      keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), pl}}), keeler::radiation_force<>(beta), {}, o);
+  bs_rad bs(fixed(anchors::gm_star(), {{anchors::gm_planet(), pl}}), {.eps_rel = 1e-12});
   auto ref = start;
   bs.integrate(ref, 0, 1e4);
   auto wh_diff = [&](double dt) {
-    keeler::wisdom_holman_options wo;
-    wo.particle_gm_factor = 1 - beta;
-    using force = keeler::force_sum<keeler::point_mass_gravity, keeler::radiation_force<>>;
-    keeler::wisdom_holman<double, force, keeler::no_removal> wh(
-        anchors::gm_star(), {{anchors::gm_planet(), pl}}, start, dt, {},
-        force{keeler::point_mass_gravity{}, keeler::radiation_force<>(beta)}, wo);
-    wh.integrate(1e4);
-    const auto p = wh.particles_heliocentric();
+    // The same policy; the map folds its radial part into each grain's drift.
+    keeler::wisdom_holman wh(keeler::nbody_planets<>(anchors::gm_star(), {{anchors::gm_planet(), pl}}), {.dt = dt},
+                             keeler::midpoint_kick<keeler::radiation_force<>>{});
+    auto p = start;
+    wh.integrate(p, 0, 1e4);
     double worst = 0;
     for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, keeler_test::rel_err(p.position(i), ref.position(i)));
     return worst;
@@ -219,22 +219,25 @@ TEST_CASE("Bulirsch-Stoer lanes: a particle's result does not depend on its comp
   // own step; a particle integrated alone, or as one of 17 (two full groups
   // and a ragged one, lanes refilled as particles finish at different
   // times), must come out bitwise the same.
-  const auto all = anchors::particles(17, 21);
-  keeler::bulirsch_stoer<double, keeler::radiation_force<>, keeler::no_removal> bs(
-      keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
-      keeler::radiation_force<>(0.2));
+  // Also the work: each particle's own steps are counted, not its lane's,
+  // so the right-hand sides of all 17 together are the sum of theirs alone.
+  const auto all = with_beta(anchors::particles(17, 21), 0.2);
+  bs_rad bs(anchors_system());
   auto together = all;
   const auto st = bs.integrate(together, 0, 3000);
-  CHECK(st.lane_evaluations >= st.rhs);
   WARN("17 grains: " << st.rhs << " right-hand sides in " << st.lane_evaluations << " lane evaluations ("
        << 100.0 * double(st.rhs) / double(st.lane_evaluations) << "% of lanes busy)");
-  for (std::size_t i : {std::size_t(0), std::size_t(8), std::size_t(16)}) {
+  std::uint64_t rhs_alone = 0, accepted_alone = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
     keeler::particle_batch<> one;
-    one.push_back(all.id(i), all.state(i));
-    bs.integrate(one, 0, 3000);
+    one.push_back(all, i);
+    const auto s1 = bs.integrate(one, 0, 3000);
+    rhs_alone += s1.rhs, accepted_alone += s1.accepted;
     CHECK(one.position(0) == together.position(i));
     CHECK(one.velocity(0) == together.velocity(i));
   }
+  CHECK(st.rhs == rhs_alone);
+  CHECK(st.accepted == accepted_alone);
 }
 
 namespace {
@@ -242,6 +245,7 @@ namespace {
 // full field at each lane's time.
 struct radiation_any_field {
   static constexpr bool velocity_dependent = true;
+  static constexpr bool uses_beta = true;
   keeler::radiation_force<> rad;
   void add_acceleration(const keeler::body_field<>& f, const keeler::particle_view<>& p,
                         const keeler::acceleration_view<>& a) const {
@@ -259,16 +263,12 @@ TEST_CASE("Bulirsch-Stoer: a policy that reads the planets takes the lane-by-lan
   // The same force through both paths: the same orbits to round-off (the
   // one-particle call may fuse multiply-adds differently from the vector
   // call, and the step sequence then follows the error estimate's last bits).
-  const auto pl = anchors::planet();
-  keeler::fixed_orbit_planets<> sys(anchors::gm_star(), {{anchors::gm_planet(), pl}});
-  keeler::bulirsch_stoer_options<> o;
-  o.eps_rel = 1e-12;
-  keeler::bulirsch_stoer<double, keeler::radiation_force<>, keeler::no_removal> fast(sys, keeler::radiation_force<>(0.1), {}, o);
-  keeler::bulirsch_stoer<double, radiation_any_field, keeler::no_removal> general(
-      sys, radiation_any_field{keeler::radiation_force<>(0.1)}, {}, o);
+  const auto sys = anchors_system();
+  bs_rad fast(sys, {.eps_rel = 1e-12});
+  keeler::bulirsch_stoer general(sys, {.eps_rel = 1e-12}, radiation_any_field{});
   const cartesian_state<> s{{128, 3, 1}, {0.1, 0.8, 0.01}};
-  CHECK(keeler_test::rel_err(fast.acceleration(17.0, s), general.acceleration(17.0, s)) < 1e-15);
-  auto a = anchors::particles(9, 3), b = a;
+  CHECK(keeler_test::rel_err(fast.acceleration(17.0, s, 0.1), general.acceleration(17.0, s, 0.1)) < 1e-15);
+  auto a = with_beta(anchors::particles(9, 3), 0.1), b = a;
   fast.integrate(a, 0, 2000);
   general.integrate(b, 0, 2000);
   for (std::size_t i = 0; i < a.size(); ++i) CHECK(keeler_test::rel_err(a.position(i), b.position(i)) < 1e-10);
@@ -291,4 +291,74 @@ TEST_CASE("Bulirsch-Stoer backward in time returns to the start; t1 = t0 changes
   const auto st = bs.integrate(c, 5, 5);
   for (std::size_t i = 0; i < c.size(); ++i) CHECK(c.position(i) == start.position(i));
   CHECK(st.rejected == 0);
+}
+
+TEST_CASE("Bulirsch-Stoer observer: exact times, in order, accurate, and the run unchanged", "[bulirsch_stoer][observer]") {
+  // Requested times between and at the particles' step ends, unsorted. A
+  // time inside a lane's step is reached by a copy of its state; the
+  // particles' own steps, results and step counts are those without the
+  // observer, and each observed state is what a run ending there gives to
+  // within the integration's own error (eps = 1e-12: ~1e-9 over 10^3 yr).
+  const auto start = with_beta(anchors::particles(13, 4), 0.1);
+  const std::vector<double> ask = {800.0, 0.0, 123.456, 2000.0, 1e6};
+  std::vector<double> seen;
+  std::vector<keeler::particle_batch<>> snaps;
+  bs_rad bs(anchors_system(), {.eps_rel = 1e-12, .threads = 2});
+  auto a = start, b = start;
+  const auto sa = bs.integrate(a, 0, 2000, keeler::observe_at(ask, [&](double t, const keeler::particle_batch<>& p) {
+                                 seen.push_back(t);
+                                 snaps.push_back(p);
+                               }));
+  const auto sb = bs.integrate(b, 0, 2000);
+  CHECK(seen == std::vector<double>{0.0, 123.456, 800.0, 2000.0});
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a.position(i) == b.position(i));
+    CHECK(a.velocity(i) == b.velocity(i));
+  }
+  CHECK(sa.accepted == sb.accepted);
+  CHECK(sa.rhs == sb.rhs);
+  CHECK(sa.observation_steps > 0);
+  REQUIRE(snaps.size() == 4);
+  CHECK(snaps[0].position(3) == start.position(3));
+  CHECK(snaps[3].position(3) == b.position(3));
+  CHECK(snaps[1].beta()[2] == 0.1);
+  for (const std::size_t k : {std::size_t(1), std::size_t(2)}) {
+    auto c = start;
+    bs.integrate(c, 0, seen[k]);
+    double worst = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) worst = std::max(worst, keeler_test::rel_err(snaps[k].position(i), c.position(i)));
+    WARN("BS observation at t = " << seen[k] << " vs a run ending there: " << worst);
+    CHECK(worst < 1e-8);
+  }
+}
+
+TEST_CASE("Bulirsch-Stoer: grains of many beta in one batch come out as in one-beta runs", "[bulirsch_stoer]") {
+  // A size distribution is one run: 30 grains, beta from 0 to 0.4 by
+  // particle; each must come out bitwise as in a run of its beta alone.
+  const auto parents = anchors::particles(30, 31);
+  keeler::particle_batch<> mixed;
+  for (std::size_t i = 0; i < parents.size(); ++i) mixed.push_back(parents.id(i), parents.state(i), 0.4 * double(i % 5) / 4);
+  keeler::bulirsch_stoer bs(anchors_system(), {.threads = 2}, keeler::radiation_force<>{}, keeler::hill_or_distance(1e4));
+  auto m = mixed;
+  bs.integrate(m, 0, 5000);
+  const std::size_t removed_mixed = bs.removals().size();
+  std::map<std::int64_t, std::size_t> where;
+  for (std::size_t i = 0; i < m.size(); ++i) where[m.id(i)] = i;
+  std::size_t survivors = 0;
+  for (int k = 0; k < 5; ++k) {
+    const double beta = 0.4 * double(k) / 4;
+    keeler::particle_batch<> one;
+    for (std::size_t i = 0; i < mixed.size(); ++i)
+      if (mixed.beta()[i] == beta) one.push_back(mixed, i);
+    bs.integrate(one, 0, 5000);
+    survivors += one.size();
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      REQUIRE(where.count(one.id(k)) == 1);
+      const std::size_t i = where.at(one.id(k));
+      CHECK(one.position(k) == m.position(i));
+      CHECK(one.velocity(k) == m.velocity(i));
+    }
+  }
+  CHECK(survivors == m.size());
+  CHECK(bs.removals().size() == 2 * removed_mixed);  // the same removals again, one beta at a time
 }

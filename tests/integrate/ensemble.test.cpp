@@ -1,5 +1,10 @@
 #include <keeler/integrate/ensemble.hpp>
 
+#include <keeler/forces/fixed_orbits.hpp>
+#include <keeler/forces/radiation.hpp>
+#include <keeler/integrate/bulirsch_stoer.hpp>
+#include <keeler/integrate/wisdom_holman.hpp>
+
 #include "support/anchors_system.hpp"
 #include "test_helpers.hpp"
 
@@ -11,56 +16,82 @@ namespace {
 namespace fs = std::filesystem;
 using keeler_test::anchors;
 fs::path fresh(const std::string& name) { return keeler_test::fresh_temp_dir("ensemble_" + name); }
+
+void check_same(const keeler::checkpointed_run<>& a, const keeler::checkpointed_run<>& b) {
+  REQUIRE(a.particles.size() == b.particles.size());
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    CHECK(a.particles.id(i) == b.particles.id(i));
+    CHECK(a.particles.position(i) == b.particles.position(i));
+    CHECK(a.particles.velocity(i) == b.particles.velocity(i));
+    CHECK(a.particles.beta()[i] == b.particles.beta()[i]);
+  }
+  REQUIRE(a.removals.size() == b.removals.size());
+  for (std::size_t i = 0; i < a.removals.size(); ++i) {
+    CHECK(a.removals[i].id == b.removals[i].id);
+    CHECK(a.removals[i].t == b.removals[i].t);
+    CHECK(a.removals[i].cause == b.removals[i].cause);
+    CHECK(a.removals[i].heliocentric.r == b.removals[i].heliocentric.r);
+  }
+}
 }  // namespace
 
 TEST_CASE("a checkpointed Wisdom-Holman run resumed after interruptions is bitwise the same", "[ensemble]") {
   // ANCHORS system, a 10 M_J planet so that particles are removed early;
-  // 5 chunks of 100 steps (the last one short: 460 steps in all).
+  // 5 chunks of 100 steps (the last one short: 460 steps in all). The map
+  // carries the planet, so the checkpoint must carry it too.
   const auto start = anchors::particles(200, 4);
-  const std::vector<keeler::massive_body<>> planet = {{10 * anchors::gm_planet(), anchors::planet()}};
+  const keeler::nbody_planets<> planet(anchors::gm_star(), {{10 * anchors::gm_planet(), anchors::planet()}});
   const double dt = 15000 * keeler::constants::day;
-  keeler::wisdom_holman_options o;
-  o.threads = 2;
-  auto run = [&](const fs::path& dir, std::size_t max_chunks) {
-    return keeler::run_wisdom_holman_checkpointed(anchors::gm_star(), planet, start, dt, 460, 100, dir,
-                                                  keeler::wh_default_removal(1000.0), keeler::point_mass_gravity{},
-                                                  o, {42.0}, max_chunks);
+  auto make = [&] {
+    return keeler::wisdom_holman(planet, {.dt = dt, .threads = 2}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+  };
+  auto run = [&](const fs::path& dir, std::size_t max_chunks, double tag = 42.0) {
+    auto wh = make();  // a fresh integrator per call, as after a restart
+    return keeler::run_checkpointed(wh, start, 0.0, 460 * dt, {.dir = dir, .chunk = 100 * dt, .fingerprint = {tag}, .max_chunks = max_chunks});
   };
   const auto whole = run(fresh("whole"), std::size_t(-1));
   CHECK(whole.chunks_run == 5);
-  CHECK(whole.steps == 460);
+  CHECK(whole.finished);
+  CHECK(whole.t == 460 * dt);
   REQUIRE(!whole.removals.empty());
   const auto dir = fresh("parts");
   CHECK(run(dir, 2).chunks_run == 2);
-  CHECK(run(dir, 1).steps == 300);
+  CHECK(run(dir, 1).t == Approx(300 * dt).epsilon(1e-15));
   const auto rest = run(dir, std::size_t(-1));
   CHECK(rest.chunks_run == 2);
-  REQUIRE(rest.particles.size() == whole.particles.size());
-  for (std::size_t i = 0; i < whole.particles.size(); ++i) {
-    CHECK(rest.particles.id(i) == whole.particles.id(i));
-    CHECK(rest.particles.position(i) == whole.particles.position(i));
-    CHECK(rest.particles.velocity(i) == whole.particles.velocity(i));
-  }
-  CHECK(rest.planets.at(0).heliocentric.r == whole.planets.at(0).heliocentric.r);
-  REQUIRE(rest.removals.size() == whole.removals.size());
-  for (std::size_t i = 0; i < whole.removals.size(); ++i) {
-    CHECK(rest.removals[i].id == whole.removals[i].id);
-    CHECK(rest.removals[i].t == whole.removals[i].t);
-    CHECK(rest.removals[i].cause == whole.removals[i].cause);
-    CHECK(rest.removals[i].heliocentric.r == whole.removals[i].heliocentric.r);
-  }
-  // Removal times count from the run's start: some fall in later chunks.
+  check_same(rest, whole);
+  // Removal times are absolute: some fall in later chunks.
   CHECK(whole.removals.back().t > 100 * dt);
   // Finished: nothing more is computed.
   const auto again = run(dir, std::size_t(-1));
   CHECK(again.chunks_run == 0);
   CHECK(again.particles.size() == whole.particles.size());
-  // Another fingerprint (here the caller's part) is refused.
-  CHECK_THROWS_AS(keeler::run_wisdom_holman_checkpointed(anchors::gm_star(), planet, start, dt, 460, 100, dir,
-                                                         keeler::wh_default_removal(1000.0),
-                                                         keeler::point_mass_gravity{}, o, {43.0}),
-                  keeler::invalid_input);
-  CHECK_THROWS_AS(keeler::run_wisdom_holman_checkpointed(anchors::gm_star(), planet, start, dt, 460, 0, dir,
-                                                         keeler::wh_default_removal(1000.0)),
-                  keeler::invalid_input);
+  // Another fingerprint (here the caller's part) is refused, as is a chunk <= 0.
+  CHECK_THROWS_AS(run(dir, std::size_t(-1), 43.0), keeler::invalid_input);
+  auto wh = make();
+  CHECK_THROWS_WITH(keeler::run_checkpointed(wh, start, 0.0, 460 * dt, {.dir = dir, .chunk = 0.0}),
+                    "run_checkpointed: plan.chunk = 0 must be > 0 (yr)");
+}
+
+TEST_CASE("the same driver runs Bulirsch-Stoer, and an observer sees each chunk's times once", "[ensemble]") {
+  // Grains of two beta over 3000 yr in chunks of 1000 yr, interrupted after
+  // the first chunk: bitwise the uninterrupted run. The observer, every 500
+  // yr, sees 0, 500, ..., 3000 once each (the chunk ends are not repeated).
+  keeler::particle_batch<> start;
+  const auto p = anchors::particles(20, 6);
+  for (std::size_t i = 0; i < p.size(); ++i) start.push_back(p.id(i), p.state(i), i % 2 ? 0.1 : 0.3);
+  const keeler::fixed_orbit_planets<> sys(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
+  auto make = [&] { return keeler::bulirsch_stoer(sys, {.eps_rel = 1e-10}, keeler::radiation_force<>{}, keeler::hill_or_distance(1e4)); };
+  std::vector<double> seen;
+  auto obs = keeler::observe_every(500.0, [&](double t, const keeler::particle_batch<>&) { seen.push_back(t); });
+  auto bs1 = make();
+  const auto whole = keeler::run_checkpointed(bs1, start, 0.0, 3000.0, {.dir = fresh("bs_whole"), .chunk = 1000.0}, obs);
+  CHECK(seen == std::vector<double>{0, 500, 1000, 1500, 2000, 2500, 3000});
+  const auto dir = fresh("bs_parts");
+  auto bs2 = make();
+  keeler::run_checkpointed(bs2, start, 0.0, 3000.0, {.dir = dir, .chunk = 1000.0, .max_chunks = 1});
+  auto bs3 = make();
+  const auto rest = keeler::run_checkpointed(bs3, start, 0.0, 3000.0, {.dir = dir, .chunk = 1000.0});
+  CHECK(rest.chunks_run == 2);
+  check_same(rest, whole);
 }

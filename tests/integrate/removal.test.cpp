@@ -21,7 +21,7 @@ TEST_CASE("removal rules flag by distance and Hill sphere, first rule wins", "[r
   const auto f = storage.view(0);
   // Particles: inside the Hill sphere; just outside it; beyond 1000; both.
   std::vector<double> x{103, 106, 1200, 0}, y{0, 0, 0, 0}, z{0, 0, 0, 0};
-  const keeler::particle_view<> p{x.data(), y.data(), z.data(), x.data(), y.data(), z.data(), 4};
+  const keeler::particle_view<> p{x.data(), y.data(), z.data(), x.data(), y.data(), z.data(), z.data(), 4};
   std::vector<keeler::removal_cause> cause(4, keeler::removal_cause::none);
   std::vector<std::int32_t> body(4, -1);
   const auto rules = keeler::removal_rules<keeler::hill_sphere_rule<>, keeler::beyond_distance_rule<>>{
@@ -53,7 +53,7 @@ TEST_CASE("the Hill-sphere rule with lookback catches a passage between step end
   auto run = [&](double lookback, std::size_t i) {
     keeler::removal_cause c = keeler::removal_cause::none;
     std::int32_t b = -1;
-    const keeler::particle_view<> p{&x[i], &y[i], &z[i], &vx[i], &vy[i], &vz[i], 1};
+    const keeler::particle_view<> p{&x[i], &y[i], &z[i], &vx[i], &vy[i], &vz[i], &z[i], 1};
     keeler::hill_sphere_rule<>{1.0, lookback}.flag(f, p, &c, &b);
     return c;
   };
@@ -63,4 +63,40 @@ TEST_CASE("the Hill-sphere rule with lookback catches a passage between step end
   CHECK(run(10, 2) == keeler::removal_cause::none);
   CHECK(run(10, 3) == keeler::removal_cause::none);
   CHECK_THROWS_WITH(keeler::hill_sphere_rule<>(1.0, -1.0), "hill_sphere_rule: lookback = -1 must be >= 0 (yr)");
+}
+
+TEST_CASE("removal rules are default-constructible and remove nothing by default", "[removal]") {
+  // Every integrator's default is no_removal; a default r_max is infinite;
+  // hill_or_distance builds the paper's pair.
+  STATIC_REQUIRE(keeler::removal_rule<keeler::no_removal>);
+  STATIC_REQUIRE(keeler::removal_rule<keeler::hill_or_distance_removal<>>);
+  const auto storage = star_and_planet();
+  const auto f = storage.view(0);
+  std::vector<double> x{1e30, 103}, y(2, 0.0), z(2, 0.0);
+  const keeler::particle_view<> p{x.data(), y.data(), z.data(), x.data(), y.data(), z.data(), z.data(), 2};
+  std::vector<keeler::removal_cause> cause(2, keeler::removal_cause::none);
+  std::vector<std::int32_t> body(2, -1);
+  keeler::beyond_distance_rule<>{}.flag(f, p, cause.data(), body.data());
+  keeler::no_removal{}.flag(f, p, cause.data(), body.data());
+  CHECK(cause[0] == keeler::removal_cause::none);
+  keeler::hill_or_distance(1000.0).flag(f, p, cause.data(), body.data());
+  CHECK(cause[0] == keeler::removal_cause::beyond_r_max);
+  CHECK(cause[1] == keeler::removal_cause::hill_sphere);
+}
+
+TEST_CASE("removal records sort by time in the run's direction, then id", "[removal]") {
+  std::vector<keeler::removal_record<>> r(4);
+  r[0].t = 5, r[0].id = 2;
+  r[1].t = 1, r[1].id = 9;
+  r[2].t = 5, r[2].id = 1;
+  r[3].t = 3, r[3].id = 4;
+  keeler::detail::sort_removals(r, 1.0);
+  CHECK(r[0].id == 9);
+  CHECK(r[1].id == 4);
+  CHECK(r[2].id == 1);
+  CHECK(r[3].id == 2);
+  keeler::detail::sort_removals(r, -1.0);  // a backward run meets t = 5 first
+  CHECK(r[0].id == 1);
+  CHECK(r[1].id == 2);
+  CHECK(r[3].id == 9);
 }

@@ -1,5 +1,9 @@
 #include <keeler/integrate/wisdom_holman.hpp>
 
+#include <keeler/forces/fixed_orbits.hpp>
+#include <keeler/forces/radiation.hpp>
+#include <keeler/integrate/observer.hpp>
+
 #include "support/anchors_system.hpp"
 #include "test_helpers.hpp"
 
@@ -25,7 +29,11 @@ namespace {
 constexpr double pi = std::numbers::pi;
 const double G = keeler::constants::G;
 
-using wh_plain = keeler::wisdom_holman<double, keeler::point_mass_gravity, keeler::no_removal>;
+using wh_plain = keeler::wisdom_holman<keeler::nbody_planets<>>;
+
+keeler::nbody_planets<> planets(double gm_star, std::vector<massive_body<>> p, double epoch = 0) {
+  return keeler::nbody_planets<>(gm_star, std::move(p), epoch);
+}
 
 // Jupiter and Saturn about the Sun (heliocentric), Murray & Dermott-like
 // elements: a = 5.2026, 9.5549 au; e = 0.0485, 0.0555; small inclinations.
@@ -35,14 +43,17 @@ std::vector<massive_body<>> jupiter_saturn() {
           {gm_s, keeler::state_from_elements(orbital_elements<>{9.5549, 0.0555, 0.0434, 1.98, 5.92, 2.1}, gm_sun + gm_s)}};
 }
 
-double max_energy_error(double dt, double t_end) {
-  wh_plain wh(G, jupiter_saturn(), particle_batch<>{}, dt);
-  const double e0 = wh.massive_energy();
+// The planets' energy, synchronized, every `every` steps (one integrate()
+// call per sample; each call ends synchronized).
+double max_energy_error(double dt, double t_end, std::uint64_t every = 10) {
+  wh_plain wh(planets(G, jupiter_saturn()), {.dt = dt});
+  const double e0 = wh.system().energy();
   double worst = 0;
+  particle_batch<> none;
   const auto n = std::uint64_t(t_end / dt);
-  for (std::uint64_t k = 0; k < n; k += 10) {
-    wh.step(10);
-    worst = std::max(worst, std::abs(wh.massive_energy() / e0 - 1));
+  for (std::uint64_t k = 0; k < n; k += every) {
+    wh.integrate(none, double(k) * dt, double(k + every) * dt);
+    worst = std::max(worst, std::abs(wh.system().energy() / e0 - 1));
   }
   return worst;
 }
@@ -68,9 +79,9 @@ std::map<std::int64_t, cartesian_state<>> by_id(const particle_batch<>& b) {
 TEST_CASE("planet masses 0: test particles follow the exact Kepler solution", "[wisdom_holman]") {
   const auto start = anchors::particles(200, 1);
   const double dt = anchors::dt();
-  wh_plain wh(anchors::gm_star(), {{0.0, anchors::planet()}}, start, dt);
-  wh.step(1000);
-  const auto end = wh.particles_heliocentric();
+  wh_plain wh(planets(anchors::gm_star(), {{0.0, anchors::planet()}}), {.dt = dt});
+  auto end = start;
+  wh.integrate(end, 0, 1000 * dt);
   REQUIRE(end.size() == start.size());
   double worst = 0;
   for (std::size_t i = 0; i < start.size(); ++i) {
@@ -90,17 +101,20 @@ TEST_CASE("Jupiter-Saturn: energy error bounded, no secular drift, order 2", "[w
   const double p_jup = 2 * pi * std::sqrt(std::pow(5.2026, 3) / G);
   SECTION("10^5 Jupiter orbits at dt = P_J / 20") {
     const double dt = p_jup / 20.3;
-    wh_plain wh(G, jupiter_saturn(), particle_batch<>{}, dt);
-    const double e0 = wh.massive_energy();
+    wh_plain wh(planets(G, jupiter_saturn()), {.dt = dt});
+    const double e0 = wh.system().energy();
     const std::uint64_t n = std::uint64_t(1e5 * 20.3);
     const std::uint64_t chunk = n / 100;
     std::vector<double> mean_err;
     double worst = 0;
+    particle_batch<> none;
+    std::uint64_t done = 0;
     for (int c = 0; c < 100; ++c) {
       double sum = 0;
       for (int k = 0; k < 50; ++k) {
-        wh.step(chunk / 50);
-        const double err = wh.massive_energy() / e0 - 1;
+        wh.integrate(none, double(done) * dt, double(done + chunk / 50) * dt);
+        done += chunk / 50;
+        const double err = wh.system().energy() / e0 - 1;
         sum += err;
         worst = std::max(worst, std::abs(err));
       }
@@ -135,16 +149,16 @@ TEST_CASE("forward N steps then backward N steps returns to the start", "[wisdom
   const double dt = anchors::dt();
   auto there_and_back = [&](double planet_mass_factor) {
     const double gm_p = anchors::gm_planet() * planet_mass_factor;
-    wh_plain fwd(anchors::gm_star(), {{gm_p, anchors::planet()}}, start, dt);
-    fwd.step(2000);
-    wh_plain back(anchors::gm_star(), {{gm_p, fwd.planets_heliocentric()[0]}},
-                  fwd.particles_heliocentric(), -dt);
-    back.step(2000);
-    const auto end = back.particles_heliocentric();
+    wh_plain fwd(planets(anchors::gm_star(), {{gm_p, anchors::planet()}}), {.dt = dt});
+    auto b = start;
+    fwd.integrate(b, 0, 2000 * dt);
+    wh_plain back(fwd.system(), {.dt = dt});  // the planets where the forward run left them
+    back.integrate(b, 2000 * dt, 0);
+    const auto& end = b;
     std::vector<double> err;
     for (std::size_t i = 0; i < start.size(); ++i) err.push_back(rel_err(end.position(i), start.position(i)));
     std::sort(err.begin(), err.end());
-    const double planet_err = rel_err(back.planets_heliocentric()[0].r, anchors::planet().r);
+    const double planet_err = rel_err(back.system().planet(0).heliocentric.r, anchors::planet().r);
     return std::tuple{err[err.size() / 2], err[err.size() * 9 / 10], err.back(), planet_err};
   };
   const auto [med0, p90_0, max0, pl0] = there_and_back(0.0);
@@ -170,11 +184,11 @@ TEST_CASE("circular restricted three-body problem: Jacobi constant", "[wisdom_ho
   const cartesian_state<> planet{{1, 0, 0}, {0, std::sqrt(gm_s + gm_p), 0}};
   particle_batch<> tp;
   tp.push_back(1, keeler::state_from_elements(orbital_elements<>{1.6, 0.05, 0.0, 0.0, 0.0, 1.0}, gm_s));
-  const double period = 2 * pi / n;
-  wh_plain wh(gm_s, {{gm_p, planet}}, tp, period / 100);
+  const double period = 2 * pi / n, dt = period / 100;
+  wh_plain wh(planets(gm_s, {{gm_p, planet}}), {.dt = dt});
   auto jacobi = [&] {
-    const auto p = wh.particles_heliocentric();
-    const auto pl = wh.planets_heliocentric()[0];
+    const auto& p = tp;
+    const auto pl = wh.system().planet(0).heliocentric;
     // Barycentric: star at -mu r_p, planet at (1 - mu) r_p.
     const vec3<> rs = -mu * pl.r, vs = -mu * pl.v;
     const vec3<> r = p.position(0) + rs, v = p.velocity(0) + vs;
@@ -185,10 +199,10 @@ TEST_CASE("circular restricted three-body problem: Jacobi constant", "[wisdom_ho
   const double c0 = jacobi();
   double worst = 0;
   for (int k = 0; k < 1000; ++k) {
-    wh.step(1000);  // 10 orbits
+    wh.integrate(tp, k * 1000 * dt, (k + 1) * 1000 * dt);  // 10 orbits
     worst = std::max(worst, std::abs(jacobi() / c0 - 1));
   }
-  REQUIRE(wh.size() == 1);
+  REQUIRE(tp.size() == 1);
   WARN("CR3BP, 1e4 planet orbits at dt = P/100: max |dC/C| = " << worst);
   CHECK(worst < 1e-6);
 }
@@ -201,12 +215,12 @@ TEST_CASE("thread count and particle order change nothing", "[wisdom_holman]") {
   start.push_back(9002, vec3<>(990, 0, 0), vec3<>(2.0, 0.1, 0));
   particle_batch<> reversed;
   for (std::size_t i = start.size(); i-- > 0;) reversed.push_back(start.id(i), start.state(i));
-  auto run = [&](const particle_batch<>& p, unsigned threads) {
-    keeler::wisdom_holman<> wh(anchors::gm_star(), {{anchors::gm_planet(), pl}}, p, anchors::dt(),
-                               keeler::wh_default_removal(1000.0), {},
-                               keeler::wisdom_holman_options{threads, 100});
-    wh.step(300);
-    return std::pair{wh.particles_heliocentric(), wh.removals()};
+  auto run = [&](particle_batch<> p, unsigned threads) {
+    keeler::wisdom_holman wh(planets(anchors::gm_star(), {{anchors::gm_planet(), pl}}),
+                             {.dt = anchors::dt(), .threads = threads, .segment_steps = 100}, keeler::no_force{},
+                             keeler::hill_or_distance(1000.0));
+    wh.integrate(p, 0, 300 * anchors::dt());
+    return std::pair{p, wh.removals()};
   };
   const auto [p1, r1] = run(start, 1);
   const auto [p2, r2] = run(start, 2);
@@ -247,8 +261,8 @@ TEST_CASE("removal inside the Hill sphere and beyond r_max, with cause and time"
   // 3: a quiet belt particle that must survive.
   tp.push_back(3, keeler::state_from_elements(orbital_elements<>{130, 0.1, 0.01, 0, 0, 2.0}, gm_s));
   const double dt = anchors::dt();
-  keeler::wisdom_holman<> wh(gm_s, {{gm_p, pl}}, tp, dt, keeler::wh_default_removal(1000.0));
-  wh.step(200);
+  keeler::wisdom_holman wh(planets(gm_s, {{gm_p, pl}}), {.dt = dt}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+  wh.integrate(tp, 0, 200 * dt);
   const auto& rem = wh.removals();
   REQUIRE(rem.size() == 2);
   CHECK(rem[0].id == 1);
@@ -271,8 +285,8 @@ TEST_CASE("removal inside the Hill sphere and beyond r_max, with cause and time"
   }
   CHECK(rem[1].t == Approx(t_cross));
   CHECK(keeler::name(rem[1].cause) == "beyond_r_max");
-  REQUIRE(wh.size() == 1);
-  CHECK(wh.particles_heliocentric().id(0) == 3);
+  REQUIRE(tp.size() == 1);
+  CHECK(tp.id(0) == 3);
 }
 
 TEST_CASE("ANCHORS particles against an independent RK4 reference", "[wisdom_holman]") {
@@ -314,20 +328,29 @@ TEST_CASE("ANCHORS particles against an independent RK4 reference", "[wisdom_hol
     }
     ref[i] = r;
   }
-  auto wh_error = [&](double dt) {
-    wh_plain wh(gm_s, {{gm_p, pl0}}, start, dt);
-    wh.integrate(t_end);
-    REQUIRE(std::abs(wh.time() - t_end) < 1e-9 * t_end);
-    const auto p = wh.particles_heliocentric();
+  auto error_of = [&](auto wh) {
+    auto p = start;
+    wh.integrate(p, 0, t_end);
     double worst = 0;
     for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, rel_err(p.position(i), ref[i]));
     return worst;
   };
+  // Barycentric: the map integrates the planet (Jacobi). Heliocentric: the
+  // planet from its fixed orbit, the star in the drift, the indirect term in
+  // the kick. Both must converge at second order to the same reference.
+  auto wh_error = [&](double dt) { return error_of(wh_plain(planets(gm_s, {{gm_p, pl0}}), {.dt = dt})); };
+  auto wh_helio_error = [&](double dt) {
+    return error_of(keeler::wisdom_holman(keeler::fixed_orbit_planets<>(gm_s, {{gm_p, pl0}}), {.dt = dt}));
+  };
   // dt chosen so that 10^4 yr is a whole number of steps.
   const double dt1 = t_end / 240, dt2 = dt1 / 2;  // 41.67 yr ~ 15000 d, and half
   const double e1 = wh_error(dt1), e2 = wh_error(dt2);
+  const double h1 = wh_helio_error(dt1), h2 = wh_helio_error(dt2);
+  // 15000 d does not divide 10^4 yr: the run ends with a shorter step.
+  const double e15000 = wh_error(anchors::dt());
   WARN("WH vs RK4 over 1e4 yr: worst |dr|/r = " << e1 << " at dt = " << dt1 << " yr, " << e2
-       << " at dt/2; ratio " << e1 / e2);
+       << " at dt/2; ratio " << e1 / e2 << "; heliocentric frame " << h1 << ", " << h2 << " (ratio " << h1 / h2
+       << "); dt = 15000 d with a partial last step " << e15000);
   // Error model: |dr|/r ~ C eps (n dt)^2 (1 + n t), eps = m/M*, n the mean
   // motion at 130 au: periodic terms plus a phase drift from the O(eps dt^2)
   // error in the frequencies. Measured C ~ 2; the check allows 4.
@@ -336,17 +359,109 @@ TEST_CASE("ANCHORS particles against an independent RK4 reference", "[wisdom_hol
   WARN("error model eps (n dt)^2 (1 + n t) = " << model << "; measured / model = " << e1 / model);
   CHECK(e1 < 4 * model);
   CHECK(e1 / e2 == Approx(4).epsilon(0.25));
+  // The heliocentric split leaves the indirect term in the kick (larger for
+  // a particle outside the planet than the barycentric split's quadrupole,
+  // docs/wisdom_holman.md), so its constant may be larger; its order is 2.
+  CHECK(h1 < 40 * model);
+  CHECK(h1 / h2 == Approx(4).epsilon(0.25));
+  // The partial step changes nothing in kind: the error lies between those at
+  // the neighbouring whole-step dt's scaled as dt^2.
+  CHECK(e15000 < 1.5 * e1 * std::pow(anchors::dt() / dt1, 2));
 }
 
 TEST_CASE("invalid Wisdom-Holman input throws naming the value", "[wisdom_holman]") {
-  const auto tp = anchors::particles(4, 5);
-  CHECK_THROWS_WITH(wh_plain(anchors::gm_star(), {}, tp, 0.0),
-                    Catch::Contains("dt = 0 must be nonzero"));
-  CHECK_THROWS_WITH(wh_plain(-1.0, {}, tp, 1.0), "wisdom_holman: gm_star = -1 must be > 0");
-  CHECK_THROWS_WITH(wh_plain(1.0, {{-0.1, anchors::planet()}}, tp, 1.0),
-                    "wisdom_holman: planet gm = -0.10000000000000001 must be >= 0");
-  CHECK_THROWS_WITH((keeler::wisdom_holman<>(1.0, {}, tp, 1.0, keeler::wh_default_removal(-5.0))),
-                    "beyond_distance_rule: r_max = -5 must be > 0");
-  CHECK_THROWS_WITH(wh_plain(1.0, {}, tp, 1.0, {}, {}, keeler::wisdom_holman_options{0, 10}),
-                    "wisdom_holman: options.threads = 0 must be >= 1");
+  auto tp = anchors::particles(4, 5);
+  const auto sys = planets(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
+  CHECK_THROWS_WITH(wh_plain(sys, {.dt = 0.0}), Catch::Contains("options.dt = 0 must be > 0"));
+  CHECK_THROWS_WITH(wh_plain(sys, {.dt = 1.0, .threads = 0}), "wisdom_holman: options.threads = 0 must be >= 1");
+  CHECK_THROWS_WITH(planets(-1.0, {}), "nbody_planets: gm_star = -1 must be > 0");
+  CHECK_THROWS_WITH(planets(1.0, {{-0.1, anchors::planet()}}), "nbody_planets: planet 1 gm = -0.10000000000000001 must be >= 0");
+  CHECK_THROWS_WITH(keeler::hill_or_distance(-5.0), "beyond_distance_rule: r_max = -5 must be > 0");
+  // The map carries its planets: a call must start where they are.
+  wh_plain wh(sys, {.dt = 1.0});
+  CHECK_THROWS_WITH(wh.integrate(tp, 5.0, 10.0), Catch::Contains("t0 = 5 must be the planets' epoch 0"));
+  // beta without a policy that reads it; beta >= 1 where the drift needs a bound orbit.
+  tp.beta()[1] = 0.2;
+  CHECK_THROWS_WITH(wh.integrate(tp, 0.0, 10.0), Catch::Contains("particle id 1 has beta = 0.2"));
+  keeler::wisdom_holman rad(sys, {.dt = 1.0}, keeler::midpoint_kick<keeler::radiation_force<>>{});
+  tp.beta()[1] = 1.5;
+  CHECK_THROWS_WITH(rad.integrate(tp, 0.0, 10.0), Catch::Contains("beta of particle id 1 = 1.5 must be < 1"));
+}
+
+TEST_CASE("Wisdom-Holman observer: exact times, in order, and the run unchanged", "[wisdom_holman][observer]") {
+  // Times on step ends and between them, unsorted and repeated, one outside
+  // the run. The observer must see the ones inside, sorted, once each; the
+  // particles with the observer are bitwise those without; a time between
+  // two step ends must show what a run ending there gives (the same steps,
+  // the last one partial: equal to round-off).
+  const double dt = anchors::dt();
+  const auto sys = planets(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
+  const auto start = anchors::particles(300, 8);
+  const std::vector<double> ask = {250 * dt, 0.0, 17.3 * dt, 250 * dt, 1e9, 100 * dt + 3.0, 400 * dt};
+  std::vector<double> seen;
+  std::vector<particle_batch<>> snaps;
+  keeler::wisdom_holman with(sys, {.dt = dt, .threads = 2, .segment_steps = 64}, keeler::no_force{},
+                             keeler::hill_or_distance(1000.0));
+  auto b1 = start;
+  with.integrate(b1, 0, 400 * dt, keeler::observe_at(ask, [&](double t, const particle_batch<>& p) {
+                   seen.push_back(t);
+                   snaps.push_back(p);
+                 }));
+  const std::vector<double> want = {0.0, 17.3 * dt, 100 * dt + 3.0, 250 * dt, 400 * dt};
+  CHECK(seen == want);
+  keeler::wisdom_holman without(sys, {.dt = dt, .threads = 2, .segment_steps = 64}, keeler::no_force{},
+                                keeler::hill_or_distance(1000.0));
+  auto b2 = start;
+  without.integrate(b2, 0, 400 * dt);
+  REQUIRE(b1.size() == b2.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < b1.size(); ++i) differ += b1.position(i) != b2.position(i) || b1.velocity(i) != b2.velocity(i);
+  CHECK(differ == 0);
+  CHECK(with.removals().size() == without.removals().size());
+  // The first snapshot is the start; the last, the end state.
+  CHECK(snaps.front().position(7) == start.position(7));
+  REQUIRE(snaps.back().size() == b2.size());
+  CHECK(snaps.back().position(5) == b2.position(5));
+  // Off the step grid: against runs that end there.
+  for (const std::size_t k : {std::size_t(1), std::size_t(2)}) {
+    keeler::wisdom_holman to(sys, {.dt = dt}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+    auto b = start;
+    to.integrate(b, 0, want[k]);
+    REQUIRE(b.size() == snaps[k].size());
+    double worst = 0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      REQUIRE(b.id(i) == snaps[k].id(i));
+      worst = std::max({worst, rel_err(snaps[k].position(i), b.position(i)), rel_err(snaps[k].velocity(i), b.velocity(i))});
+    }
+    WARN("observation at t = " << want[k] << " yr (between step ends) vs a run ending there: " << worst);
+    CHECK(worst < 1e-11);
+  }
+}
+
+TEST_CASE("Wisdom-Holman with planets on fixed orbits: the heliocentric frame, removal and threads", "[wisdom_holman]") {
+  // The same one-planet system, the planet from its fixed orbit: the
+  // survivors' count after 10^4 steps agrees with the barycentric map's to
+  // within the few particles whose chaotic orbits fall either way (the two
+  // splits differ at O(dt^2)); threads change nothing.
+  const double dt = anchors::dt();
+  const auto start = anchors::particles(2000, 13);
+  auto run_fixed = [&](unsigned threads) {
+    keeler::wisdom_holman wh(keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
+                             {.dt = dt, .threads = threads}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+    auto b = start;
+    wh.integrate(b, 0, 1e4 * dt);
+    return b;
+  };
+  const auto f1 = run_fixed(1), f2 = run_fixed(2);
+  keeler::wisdom_holman own(planets(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}), {.dt = dt},
+                            keeler::no_force{}, keeler::hill_or_distance(1000.0));
+  auto b = start;
+  own.integrate(b, 0, 1e4 * dt);
+  REQUIRE(f1.size() == f2.size());
+  for (std::size_t i = 0; i < f1.size(); ++i) CHECK(f1.position(i) == f2.position(i));
+  WARN("survivors after 1e4 steps: heliocentric (fixed orbit) " << f1.size() << ", barycentric (own planet) " << b.size()
+       << " of " << start.size());
+  const double sigma = std::sqrt(double(b.size()) * (1 - double(b.size()) / double(start.size())));
+  CHECK(std::abs(double(f1.size()) - double(b.size())) < 3 * sigma);
+  CHECK(f1.size() < start.size());  // the chaotic zone empties
 }

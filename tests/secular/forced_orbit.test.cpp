@@ -1,6 +1,7 @@
 #include <keeler/secular/forced_orbit.hpp>
 
 #include <keeler/integrate/wisdom_holman.hpp>
+#include <keeler/integrate/observer.hpp>
 
 #include "test_helpers.hpp"
 
@@ -42,21 +43,23 @@ TEST_CASE("a Wisdom-Holman orbit started on the exact forced orbit oscillates le
   keeler::particle_batch<> tp;
   tp.push_back(0, keeler::state_from_elements(keeler::orbital_elements<>{a, fo.e_laplace_lagrange, 0, 0, 0, std::numbers::pi}, gm_s));
   tp.push_back(1, keeler::state_from_elements(keeler::orbital_elements<>{a, fo.e, 0, 0, 0, std::numbers::pi}, gm_s));
-  keeler::wisdom_holman<double, keeler::point_mass_gravity, keeler::no_removal> wh(
-      gm_s, {{gm_p, planet}}, tp, 15000 * keeler::constants::day);
+  const double dt = 15000 * keeler::constants::day;
+  keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_s, {{gm_p, planet}}), {.dt = dt});
   keeler::laplace_lagrange<> ll(2.3, {keeler::secular_planet<>{keeler::constants::jupiter_mass, a_pl, e_pl}});
   const double t_sec = 2 * std::numbers::pi / ll.free_precession(a);
-  double emin[2] = {1, 1}, emax[2] = {0, 0}, k_mean = 0;
-  const auto samples = std::uint64_t(2 * t_sec / wh.dt() / 8);
-  for (std::uint64_t k = 0; k < samples; ++k) {
-    wh.step(8);
-    const auto p = wh.particles_heliocentric();
-    for (int i = 0; i < 2; ++i) {
-      const auto el = keeler::elements_from_state(p.state(std::size_t(i)), gm_s);
-      emin[i] = std::min(emin[i], el.e), emax[i] = std::max(emax[i], el.e);
-      if (i == 0) k_mean += el.e * std::cos(el.Omega + el.omega) / double(samples);
-    }
-  }
+  double emin[2] = {1, 1}, emax[2] = {0, 0}, k_sum = 0;
+  const auto samples = std::uint64_t(2 * t_sec / dt / 8);
+  // Every 8 steps over two secular periods, through an observer.
+  wh.integrate(tp, 0.0, double(samples) * 8 * dt,
+               keeler::observe_every(8 * dt, [&](double t, const keeler::particle_batch<>& p) {
+                 if (t == 0) return;
+                 for (int i = 0; i < 2; ++i) {
+                   const auto el = keeler::elements_from_state(p.state(std::size_t(i)), gm_s);
+                   emin[i] = std::min(emin[i], el.e), emax[i] = std::max(emax[i], el.e);
+                   if (i == 0) k_sum += el.e * std::cos(el.Omega + el.omega);
+                 }
+               }));
+  const double k_mean = k_sum / double(samples);
   WARN("a = 270 au, e_pl = 0.3: L-L " << fo.e_laplace_lagrange << ", exact " << fo.e
        << ", WH time-averaged e cos(varpi) " << k_mean << "; e range from L-L start " << emin[0]
        << "-" << emax[0] << ", from exact start " << emin[1] << "-" << emax[1]);

@@ -77,6 +77,23 @@ void check_state(const char* where, const vec3<T>& r, const vec3<T>& v) {
 }
 }  // namespace detail
 
+/// The perifocal unit vectors of an orbit: P towards periapsis, Q 90 degrees
+/// ahead of it in the direction of motion (Murray & Dermott 1999, eqs.
+/// 2.122 with 2.119-2.121); a point at true anomaly f and distance r is
+/// r (cos f P + sin f Q).
+template <class T = double>
+struct perifocal_basis {
+  vec3<T> P, Q;
+
+  perifocal_basis(T Omega, T omega, T inc) {
+    using std::cos, std::sin;
+    const T cO = cos(Omega), sO = sin(Omega), cw = cos(omega), sw = sin(omega), ci = cos(inc), si = sin(inc);
+    P = vec3<T>(cO * cw - sO * sw * ci, sO * cw + cO * sw * ci, sw * si);
+    Q = vec3<T>(-cO * sw - sO * cw * ci, -sO * sw + cO * cw * ci, cw * si);
+  }
+  explicit perifocal_basis(const orbital_elements<T>& el) : perifocal_basis(el.Omega, el.omega, el.inc) {}
+};
+
 /// Cartesian state from osculating elements about GM.
 ///
 /// Throws invalid_input for GM <= 0, e < 0, e = 1 (a parabola has no finite
@@ -107,16 +124,11 @@ cartesian_state<T> state_from_elements(const orbital_elements<T>& el, T GM) {
   detail::require(denom > T(0), where, "f", el.f,
                   "lies beyond the asymptotes of the hyperbola (needs 1 + e cos f > 0)");
   const T r = p / denom;
-  const T u = el.omega + el.f;  // argument of latitude
-  const T cu = cos(u), su = sin(u), cw = cos(el.omega), sw = sin(el.omega);
-  const T cO = cos(el.Omega), sO = sin(el.Omega), ci = cos(el.inc), si = sin(el.inc);
-  // Node direction n and the in-plane direction m 90 degrees ahead of it.
-  const vec3<T> n(cO, sO, T(0));
-  const vec3<T> m(-ci * sO, ci * cO, si);
-  const T vfac = sqrt(GM / p);
+  const perifocal_basis<T> pq(el);
+  const T sf = sin(el.f), vfac = sqrt(GM / p);
   cartesian_state<T> s;
-  s.r = r * (cu * n + su * m);
-  s.v = vfac * (-(su + el.e * sw) * n + (cu + el.e * cw) * m);
+  s.r = (r * cf) * pq.P + (r * sf) * pq.Q;
+  s.v = (-vfac * sf) * pq.P + (vfac * (el.e + cf)) * pq.Q;
   return s;
 }
 

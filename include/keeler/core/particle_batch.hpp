@@ -6,7 +6,14 @@
 // Each particle carries an integer id that never changes, so results can be
 // reported (and compared) by id whatever the order of the batch.
 //
-// State per particle: 6 scalars + one 64-bit id (56 bytes for double).
+// Per-particle physical parameters travel with the particles, not with the
+// integrators: beta, the ratio of radiation pressure to the star's gravity
+// (Burns, Lamy & Soter 1979; 0 for a parent body), is a seventh array, read
+// by the force policies that use it (radiation_force) and by the tools that
+// refer a grain's orbit to G M (1 - beta) (disk/grains.hpp). A batch of
+// grains of many sizes is one batch and one run.
+//
+// State per particle: 6 scalars + beta + one 64-bit id (64 bytes for double).
 #pragma once
 
 #include <keeler/core/config.hpp>
@@ -69,19 +76,27 @@ class particle_batch {
     id_.reserve(n);
   }
 
-  /// Appends a particle; its state must be finite.
-  void push_back(id_type id, const vec3<T>& r, const vec3<T>& v) {
+  /// Appends a particle; its state must be finite and beta finite and >= 0
+  /// (beta >= 1: radiation pressure exceeds gravity, allowed; not every
+  /// integrator can follow such a grain, and those that cannot say so).
+  void push_back(id_type id, const vec3<T>& r, const vec3<T>& v, T beta = T(0)) {
+    constexpr const char* where = "particle_batch::push_back";
     for (int k = 0; k < 3; ++k) {
-      detail::require_finite("particle_batch::push_back", k == 0 ? "r.x" : k == 1 ? "r.y" : "r.z",
-                             r[k]);
-      detail::require_finite("particle_batch::push_back",
-                             k == 0 ? "v.x" : k == 1 ? "v.y" : "v.z", v[k]);
+      detail::require_finite(where, k == 0 ? "r.x" : k == 1 ? "r.y" : "r.z", r[k]);
+      detail::require_finite(where, k == 0 ? "v.x" : k == 1 ? "v.y" : "v.z", v[k]);
     }
+    detail::require_finite(where, "beta", beta);
+    detail::require(beta >= T(0), where, "beta", beta, "must be >= 0 (radiation pressure / gravity)");
     x_.push_back(r.x()), y_.push_back(r.y()), z_.push_back(r.z());
     vx_.push_back(v.x()), vy_.push_back(v.y()), vz_.push_back(v.z());
+    beta_.push_back(beta);
     id_.push_back(id);
   }
-  void push_back(id_type id, const cartesian_state<T>& s) { push_back(id, s.r, s.v); }
+  void push_back(id_type id, const cartesian_state<T>& s, T beta = T(0)) { push_back(id, s.r, s.v, beta); }
+  /// Appends particle i of another batch (id, state and beta).
+  void push_back(const particle_batch& from, std::size_t i) {
+    push_back(from.id(i), from.position(i), from.velocity(i), from.beta()[i]);
+  }
 
   /// The i-th particle's position, velocity and both.
   vec3<T> position(std::size_t i) const { return {x_[i], y_[i], z_[i]}; }
@@ -89,7 +104,30 @@ class particle_batch {
   cartesian_state<T> state(std::size_t i) const { return {position(i), velocity(i)}; }
   id_type id(std::size_t i) const { return id_[i]; }
 
-  /// Overwrites the i-th particle's state.
+  /// Particles [first, last) as a new batch (copied array by array).
+  particle_batch slice(std::size_t first, std::size_t last) const {
+    detail::require(first <= last && last <= size(), "particle_batch::slice", "last", last,
+                    "must satisfy first <= last <= size()");
+    particle_batch out;
+    auto& self = const_cast<particle_batch&>(*this);
+    const auto from = self.arrays();
+    const auto to = out.arrays();
+    for (std::size_t a = 0; a < from.size(); ++a)
+      to[a]->assign(from[a]->begin() + std::ptrdiff_t(first), from[a]->begin() + std::ptrdiff_t(last));
+    out.id_.assign(id_.begin() + std::ptrdiff_t(first), id_.begin() + std::ptrdiff_t(last));
+    return out;
+  }
+
+  /// Appends every particle of another batch (copied array by array).
+  void append(const particle_batch& other) {
+    auto& o = const_cast<particle_batch&>(other);
+    const auto from = o.arrays();
+    const auto to = arrays();
+    for (std::size_t a = 0; a < to.size(); ++a) to[a]->insert(to[a]->end(), from[a]->begin(), from[a]->end());
+    id_.insert(id_.end(), other.id_.begin(), other.id_.end());
+  }
+
+  /// Overwrites the i-th particle's state (its id and beta stay).
   void assign(std::size_t i, const cartesian_state<T>& s) {
     x_[i] = s.r.x(), y_[i] = s.r.y(), z_[i] = s.r.z();
     vx_[i] = s.v.x(), vy_[i] = s.v.y(), vz_[i] = s.v.z();
@@ -106,6 +144,7 @@ class particle_batch {
       if (out != i) {
         x_[out] = x_[i], y_[out] = y_[i], z_[out] = z_[i];
         vx_[out] = vx_[i], vy_[out] = vy_[i], vz_[out] = vz_[i];
+        beta_[out] = beta_[i];
         id_[out] = id_[i];
       }
       ++out;
@@ -128,12 +167,21 @@ class particle_batch {
   const T* vx() const noexcept { return vx_.data(); }
   const T* vy() const noexcept { return vy_.data(); }
   const T* vz() const noexcept { return vz_.data(); }
+  /// Each particle's beta (radiation pressure / the star's gravity).
+  T* beta() noexcept { return beta_.data(); }
+  const T* beta() const noexcept { return beta_.data(); }
   const id_type* ids() const noexcept { return id_.data(); }
+  /// Whether any particle has beta != 0.
+  bool any_beta() const noexcept {
+    for (const T b : beta_)
+      if (b != T(0)) return true;
+    return false;
+  }
 
  private:
-  std::array<aligned_vector<T>*, 6> arrays() { return {&x_, &y_, &z_, &vx_, &vy_, &vz_}; }
+  std::array<aligned_vector<T>*, 7> arrays() { return {&x_, &y_, &z_, &vx_, &vy_, &vz_, &beta_}; }
 
-  aligned_vector<T> x_, y_, z_, vx_, vy_, vz_;
+  aligned_vector<T> x_, y_, z_, vx_, vy_, vz_, beta_;
   std::vector<id_type> id_;
 };
 

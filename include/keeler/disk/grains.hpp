@@ -23,6 +23,7 @@
 #include <keeler/core/constants.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/particle_batch.hpp>
 #include <keeler/core/vector.hpp>
 
 #include <numbers>
@@ -80,6 +81,14 @@ orbital_elements<T> grain_elements(const cartesian_state<T>& parent, T beta, T g
   detail::require(beta >= T(0) && beta < T(1), "grain_elements", "beta", beta,
                   "must satisfy 0 <= beta < 1 (beta >= 1: radiation pressure beats gravity)");
   return elements_from_state(parent, gm_star * (T(1) - beta));
+}
+
+/// Osculating elements of particle i of a batch, referred to
+/// G M_star (1 - beta_i) with its own beta (beta = 0: a parent body, about
+/// G M_star).
+template <class T>
+orbital_elements<T> grain_elements(const particle_batch<T>& b, std::size_t i, T gm_star) {
+  return grain_elements(b.state(i), b.beta()[i], gm_star);
 }
 
 KEELER_NAMESPACE_END

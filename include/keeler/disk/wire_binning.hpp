@@ -25,8 +25,12 @@
 #include <keeler/core/config.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/particle_batch.hpp>
 #include <keeler/disk/eccentric_grid.hpp>
+#include <keeler/disk/grains.hpp>
+#include <keeler/disk/optical_depth.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -121,6 +125,16 @@ class wire_binner {
     return {x_, y_, w_};
   }
 
+  /// Adds the wire of every particle of a batch, each orbit referred to
+  /// G M_star (1 - beta) with the particle's own beta (grain_elements);
+  /// returns how many were bound. A batch of grains of many sizes bins as
+  /// the sum of its one-beta parts.
+  std::size_t add(const particle_batch<T>& particles, T gm_star, T weight = T(1)) {
+    std::size_t bound = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i) bound += add(grain_elements(particles, i, gm_star), weight);
+    return bound;
+  }
+
   /// Summed weights per annulus.
   const std::vector<T>& weights() const noexcept { return sums_; }
   /// Surface density N(a_i): weights / annulus area (orbits per au^2).
@@ -139,11 +153,9 @@ class wire_binner {
   void compute(const orbital_elements<T>& el) {
     constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
     const T e = el.e, p = el.a * (T(1) - e) * (T(1) + e);
-    const T cO = std::cos(el.Omega), sO = std::sin(el.Omega), cw = std::cos(el.omega),
-            sw = std::sin(el.omega), ci = std::cos(el.inc);
     // Perifocal unit vectors P (to periapsis) and Q, reference-plane components.
-    const T px = cO * cw - sO * sw * ci, py = sO * cw + cO * sw * ci;
-    const T qx = -cO * sw - sO * cw * ci, qy = -sO * sw + cO * cw * ci;
+    const perifocal_basis<T> pq(el);
+    const T px = pq.P.x(), py = pq.P.y(), qx = pq.Q.x(), qy = pq.Q.y();
     // Simpson: w_k = (1-e^2)^(3/2) / (2 pi) * (h/6) (g(f_k) + 4 g(f_mid) + g(f_k+1)).
     const T s = std::sqrt((T(1) - e) * (T(1) + e));
     const T c = s * s * s / two_pi * (two_pi / T(n_)) / T(6);
@@ -165,6 +177,25 @@ class wire_binner {
   std::size_t bound_ = 0, unbound_ = 0;
   T outside_ = T(0);
 };
+
+/// The wires of a batch of grains of several beta, one surface-density
+/// profile per distinct beta in increasing order (each orbit referred to
+/// G M_star (1 - beta)): the input of optical_depth (eq. linearcombo).
+template <class T>
+std::vector<beta_profile<T>> beta_profiles(const eccentric_grid<T>& grid, const particle_batch<T>& grains, T gm_star,
+                                           std::size_t segments = 1000) {
+  std::vector<T> betas(grains.beta(), grains.beta() + grains.size());
+  std::sort(betas.begin(), betas.end());
+  betas.erase(std::unique(betas.begin(), betas.end()), betas.end());
+  std::vector<beta_profile<T>> out;
+  for (const T beta : betas) {
+    wire_binner<T> wb(grid, segments);
+    for (std::size_t i = 0; i < grains.size(); ++i)
+      if (grains.beta()[i] == beta) wb.add(grain_elements(grains, i, gm_star));
+    out.push_back({beta, wb.surface_density()});
+  }
+  return out;
+}
 
 /// Surface density from particle positions alone (the "snapshot" the paper
 /// avoided as too noisy): counts per annulus / area / number of particles,

@@ -1,18 +1,34 @@
 // keeler/forces/point_mass_gravity.hpp — Newtonian gravity of the massive
-// bodies on massless particles, with the frame's indirect term and without
-// the Kepler term the integrator's drift already carries.
+// bodies on massless particles: the one kernel every integrator uses, and a
+// policy for those who want the acceleration by itself.
 //
 // For a particle at r (in the field's frame):
-//   a = sum_b GM_b (r_b - r) / |r_b - r|^3          direct terms, all bodies
-//       + kepler_gm r / |r|^3                         minus the drift's Kepler term
-//       - frame_acceleration                          indirect term
-// In the barycentric frame of the Wisdom-Holman map (massless particles are
-// the outermost Jacobi bodies, Wisdom & Holman 1991), kepler_gm = G M_total
-// and the frame is inertial: the kick is the full force minus the monopole
-// of the whole system. In the heliocentric frame with no drift term
-// (Bulirsch-Stoer), the star is a body at the origin and frame_acceleration
-// is the star's acceleration, sum_j GM_j r_j / r_j^3 (Murray & Dermott 1999,
-// eq. 6.31, the indirect part of the disturbing function).
+//   a = sum_b GM_b [ (r_b - r) / |r_b - r|^3  -  [indirect] r_b / |r_b|^3 ]   the bodies
+//       + k r / |r|^3                                                         a central term
+//       - c                                                                   a constant
+// One kernel (add_point_mass, add_central: the arithmetic for one
+// particle), inlined into two loops: a pass over many particles that share
+// the bodies' positions, and eight lanes each with its own planet position.
+// It serves three frames:
+//  - the Wisdom-Holman map's barycentric frame (its own N-body planets; test
+//    particles are the outermost Jacobi bodies, Wisdom & Holman 1991): every
+//    massive body, star included, is a body; k = the drift's GM (per
+//    particle, G M_total minus the radiation-reduced part of the star), which
+//    the kick takes out again because the drift carries it; no indirect
+//    term, c = 0 (inertial frame);
+//  - the heliocentric frame with planets on known orbits (the Wisdom-Holman
+//    map with an ephemeris): the planets are bodies; the star at the origin
+//    is the central term with k = (drift GM) - G M_star = -phi G M_star;
+//    c = the star's acceleration sum_j G m_j r_j / r_j^3, the indirect term
+//    (Murray & Dermott 1999, eq. 6.31);
+//  - the heliocentric frame of Bulirsch-Stoer, no drift: the planets are
+//    bodies at each lane's own time (positions per particle), each with its
+//    indirect term -G m_j r_j / r_j^3 from its own 1/r_j^3; k = -G M_star.
+// Shared bodies come in groups of up to four per pass, so the particles'
+// accelerations are read and written once per group; every loop is a plain
+// loop over restrict pointers that the compiler vectorizes (64-byte vectors
+// with AVX-512, 32-byte with AVX2; an accessor-struct version of the lane
+// loop came out scalar with AVX-512 and cost Bulirsch-Stoer 1.6x).
 #pragma once
 
 #include <keeler/core/config.hpp>
@@ -26,95 +42,152 @@ KEELER_NAMESPACE_BEGIN
 
 namespace detail {
 
-/// a[i] += sum over B bodies of gm_b (r_b - r_i) / |r_b - r_i|^3, plus, if
-/// with_kepler, kgm r_i / |r_i|^3 - c (the drift's Kepler term taken out, and
-/// the indirect term c): one vectorized pass over the particles for up to
-/// four bodies at once, so the accelerations are read and written once.
-template <std::size_t B, bool with_kepler, class T>
-void add_point_masses(std::size_t n, const T* __restrict x, const T* __restrict y,
-                      const T* __restrict z, T* __restrict ax, T* __restrict ay,
-                      T* __restrict az, const T (&bx)[4], const T (&by)[4], const T (&bz)[4],
-                      const T (&gm)[4], T kgm, T cx, T cy, T cz) {
+/// The kernel: body b's pull on a particle at (x, y, z), added to s:
+/// gm (r_b - r) / |r_b - r|^3. Both integrators' loops call it.
+template <class T>
+[[gnu::always_inline]] inline void add_point_mass(T x, T y, T z, T bx, T by, T bz, T gm, T& sx, T& sy, T& sz) {
+  const T dx = bx - x, dy = by - y, dz = bz - z;
+  const T d2 = dx * dx + dy * dy + dz * dz;
+  const T f = gm / (d2 * std::sqrt(d2));
+  sx += f * dx, sy += f * dy, sz += f * dz;
+}
+
+/// The central term k r / |r|^3 of a particle at (x, y, z), added to s.
+template <class T>
+[[gnu::always_inline]] inline void add_central(T x, T y, T z, T k, T& sx, T& sy, T& sz) {
+  const T r2 = x * x + y * y + z * z;
+  const T f = k / (r2 * std::sqrt(r2));
+  sx += f * x, sy += f * y, sz += f * z;
+}
+
+/// The central coefficient k of the term k r / |r|^3: none, one for all
+/// particles, or one per particle.
+struct no_central {
+  static constexpr bool active = false;
+  template <class I>
+  int operator()(I) const {
+    return 0;
+  }
+};
+template <class T>
+struct shared_central {
+  static constexpr bool active = true;
+  T k;
+  T operator()(std::size_t) const { return k; }
+};
+template <class T>
+struct particle_central {
+  static constexpr bool active = true;
+  const T* k;
+  T operator()(std::size_t i) const { return k[i]; }
+};
+
+/// B bodies seen at one time by every particle (shared positions), then the
+/// central term and the constant c: a[i] += (or =, if Assign) the sum. One
+/// pass over the particles per group of up to four bodies, so the
+/// accelerations are read and written once (the Wisdom-Holman kick).
+template <std::size_t B, bool Assign, class T, class Central>
+void point_mass_pass(std::size_t n, const T* __restrict x, const T* __restrict y, const T* __restrict z,
+                     T* __restrict ax, T* __restrict ay, T* __restrict az, const T (&bx)[4], const T (&by)[4],
+                     const T (&bz)[4], const T (&gm)[4], Central central, T cx, T cy, T cz) {
   for (std::size_t i = 0; i < n; ++i) {
-    T sx = T(0), sy = T(0), sz = T(0);
-    for (std::size_t b = 0; b < B; ++b) {
-      const T dx = bx[b] - x[i], dy = by[b] - y[i], dz = bz[b] - z[i];
-      const T d2 = dx * dx + dy * dy + dz * dz;
-      const T f = gm[b] / (d2 * std::sqrt(d2));
-      sx += f * dx, sy += f * dy, sz += f * dz;
+    T sx = -cx, sy = -cy, sz = -cz;
+    for (std::size_t b = 0; b < B; ++b) add_point_mass(x[i], y[i], z[i], bx[b], by[b], bz[b], gm[b], sx, sy, sz);
+    if constexpr (Central::active) add_central(x[i], y[i], z[i], T(central(i)), sx, sy, sz);
+    if constexpr (Assign) {
+      ax[i] = sx, ay[i] = sy, az[i] = sz;
+    } else {
+      ax[i] += sx, ay[i] += sy, az[i] += sz;
     }
-    if constexpr (with_kepler) {
-      const T r2 = x[i] * x[i] + y[i] * y[i] + z[i] * z[i];
-      const T f = kgm / (r2 * std::sqrt(r2));
-      sx += f * x[i] - cx, sy += f * y[i] - cy, sz += f * z[i] - cz;
-    }
-    ax[i] += sx;
-    ay[i] += sy;
-    az[i] += sz;
   }
 }
 
-template <std::size_t B, class T>
-void add_point_masses(bool with_kepler, std::size_t n, const T* x, const T* y, const T* z, T* ax,
-                      T* ay, T* az, const T (&bx)[4], const T (&by)[4], const T (&bz)[4],
-                      const T (&gm)[4], T kgm, T cx, T cy, T cz) {
-  if (with_kepler)
-    add_point_masses<B, true>(n, x, y, z, ax, ay, az, bx, by, bz, gm, kgm, cx, cy, cz);
-  else
-    add_point_masses<B, false>(n, x, y, z, ax, ay, az, bx, by, bz, gm, kgm, cx, cy, cz);
+/// Dispatch on the number of bodies in a group (0 to 4).
+template <bool Assign, class T, class Central>
+void point_mass_group(std::size_t k, std::size_t n, const T* x, const T* y, const T* z, T* ax, T* ay, T* az,
+                      const T (&bx)[4], const T (&by)[4], const T (&bz)[4], const T (&gm)[4], Central central, T cx,
+                      T cy, T cz) {
+  switch (k) {
+    case 0: point_mass_pass<0, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
+    case 1: point_mass_pass<1, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
+    case 2: point_mass_pass<2, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
+    case 3: point_mass_pass<3, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
+    default: point_mass_pass<4, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
+  }
+}
+
+/// The star at the origin for W lanes: a = -G M_star r / r^3 (written).
+template <std::size_t W, class T>
+void lane_star(T gm_star, const T* __restrict x, const T* __restrict y, const T* __restrict z, T* __restrict ax,
+               T* __restrict ay, T* __restrict az) {
+  for (std::size_t l = 0; l < W; ++l) {
+    T sx = T(0), sy = T(0), sz = T(0);
+    add_central(x[l], y[l], z[l], -gm_star, sx, sy, sz);
+    ax[l] = sx, ay[l] = sy, az[l] = sz;
+  }
+}
+
+/// One planet for W lanes, each at its own time (positions px, py, pz and
+/// q = 1/|r_p|^3 per lane): its direct term and its indirect term
+/// -gm r_p / r_p^3 (heliocentric frame), added (Bulirsch-Stoer's lanes).
+template <std::size_t W, class T>
+void lane_planet(T gm, const T* __restrict x, const T* __restrict y, const T* __restrict z, const T* __restrict px,
+                 const T* __restrict py, const T* __restrict pz, const T* __restrict q, T* __restrict ax,
+                 T* __restrict ay, T* __restrict az) {
+  for (std::size_t l = 0; l < W; ++l) {
+    const T g = gm * q[l];
+    T sx = -g * px[l], sy = -g * py[l], sz = -g * pz[l];
+    add_point_mass(x[l], y[l], z[l], px[l], py[l], pz[l], gm, sx, sy, sz);
+    ax[l] += sx, ay[l] += sy, az[l] += sz;
+  }
+}
+
+/// Gravity of bodies [first, field.size()) of a field (shared positions;
+/// bodies with GM = 0 skipped), plus the central term and the constant c,
+/// added to the n particles' accelerations (written, if assign).
+template <class T, class Central>
+void add_field_gravity(const body_field<T>& field, std::size_t first, std::size_t n, const T* x,
+                       const T* y, const T* z, T* ax, T* ay, T* az, const Central& central,
+                       const vec3<T>& c, bool assign) {
+  std::size_t b = first;
+  bool extras = true;  // the central and constant terms ride with the first group
+  do {
+    T bx[4] = {}, by[4] = {}, bz[4] = {}, gm[4] = {};
+    std::size_t k = 0;
+    for (; k < 4 && b < field.size(); ++b) {
+      if (field.gm[b] == T(0)) continue;
+      bx[k] = field.position[b].x(), by[k] = field.position[b].y(), bz[k] = field.position[b].z();
+      gm[k++] = field.gm[b];
+    }
+    if (k == 0 && !extras) break;
+    if (extras) {
+      if (assign) point_mass_group<true>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, central, c.x(), c.y(), c.z());
+      else point_mass_group<false>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, central, c.x(), c.y(), c.z());
+    } else {
+      point_mass_group<false>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, no_central{}, T(0), T(0), T(0));
+    }
+    extras = false;
+  } while (b < field.size());
 }
 
 }  // namespace detail
 
-/// Point-mass gravity of every body in the field (see the header comment).
+/// Point-mass gravity of every body in a field, with the field's Kepler term
+/// and indirect term:
+///   a = sum_b GM_b (r_b - r)/|r_b - r|^3 + kepler_gm r/|r|^3 - frame_acceleration.
+/// In a heliocentric field (star at the origin, kepler_gm = 0) this is the
+/// full heliocentric acceleration. Every integrator includes this gravity
+/// itself (system_gravity), so it is not a term for their Force parameter;
+/// it is here for code that wants the acceleration (a reference ODE, a test).
 struct point_mass_gravity {
   static constexpr bool velocity_dependent = false;
+  static constexpr bool system_gravity = true;
 
   template <class T>
   void add_acceleration(const body_field<T>& field, const particle_view<T>& p,
                         const acceleration_view<T>& a) const {
-    const vec3<T>& c = field.frame_acceleration;
-    if (p.n == 1) {  // one particle (adaptive integrators): a plain loop over bodies
-      const vec3<T> r(p.x[0], p.y[0], p.z[0]);
-      vec3<T> acc = -c;
-      for (std::size_t b = 0; b < field.size(); ++b) {
-        const vec3<T> d = field.position[b] - r;
-        const T d2 = d.squaredNorm();
-        acc += (field.gm[b] / (d2 * std::sqrt(d2))) * d;
-      }
-      if (field.kepler_gm != T(0)) {
-        const T r2 = r.squaredNorm();
-        acc += (field.kepler_gm / (r2 * std::sqrt(r2))) * r;
-      }
-      a.ax[0] += acc.x(), a.ay[0] += acc.y(), a.az[0] += acc.z();
-      return;
-    }
-    bool kepler = field.kepler_gm != T(0) || c.squaredNorm() != T(0);
-    // Bodies in groups of up to four; the Kepler and indirect terms ride with
-    // the first group (or alone if there are no bodies).
-    std::size_t b = 0;
-    do {
-      T bx[4] = {}, by[4] = {}, bz[4] = {}, gm[4] = {};
-      std::size_t k = 0;
-      for (; k < 4 && b < field.size(); ++b) {
-        if (field.gm[b] == T(0)) continue;
-        bx[k] = field.position[b].x(), by[k] = field.position[b].y(), bz[k] = field.position[b].z();
-        gm[k++] = field.gm[b];
-      }
-      const auto run = [&](auto count) {
-        detail::add_point_masses<decltype(count)::value>(kepler, p.n, p.x, p.y, p.z, a.ax, a.ay,
-                                                         a.az, bx, by, bz, gm, field.kepler_gm,
-                                                         c.x(), c.y(), c.z());
-      };
-      switch (k) {
-        case 0: if (kepler) run(std::integral_constant<std::size_t, 0>{}); break;
-        case 1: run(std::integral_constant<std::size_t, 1>{}); break;
-        case 2: run(std::integral_constant<std::size_t, 2>{}); break;
-        case 3: run(std::integral_constant<std::size_t, 3>{}); break;
-        default: run(std::integral_constant<std::size_t, 4>{}); break;
-      }
-      kepler = false;
-    } while (b < field.size());
+    detail::add_field_gravity(field, 0, p.n, p.x, p.y, p.z, a.ax, a.ay, a.az,
+                              detail::shared_central<T>{field.kepler_gm}, field.frame_acceleration, false);
   }
 };
 

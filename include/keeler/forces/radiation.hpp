@@ -20,7 +20,6 @@
 
 #include <keeler/core/config.hpp>
 #include <keeler/core/constants.hpp>
-#include <keeler/core/error.hpp>
 #include <keeler/forces/force.hpp>
 
 #include <cmath>
@@ -32,8 +31,9 @@ namespace detail {
 template <class T>
 void add_radiation(std::size_t n, const T* __restrict x, const T* __restrict y,
                    const T* __restrict z, const T* __restrict vx, const T* __restrict vy,
-                   const T* __restrict vz, T* __restrict ax, T* __restrict ay, T* __restrict az,
-                   T sx, T sy, T sz, T svx, T svy, T svz, T gm_beta, T inv_c) {
+                   const T* __restrict vz, const T* __restrict beta, T* __restrict ax,
+                   T* __restrict ay, T* __restrict az, T sx, T sy, T sz, T svx, T svy, T svz,
+                   T gm, T inv_c) {
   for (std::size_t i = 0; i < n; ++i) {
     const T dx = x[i] - sx, dy = y[i] - sy, dz = z[i] - sz;
     const T ux = vx[i] - svx, uy = vy[i] - svy, uz = vz[i] - svz;
@@ -41,7 +41,7 @@ void add_radiation(std::size_t n, const T* __restrict x, const T* __restrict y,
     const T inv_r = T(1) / std::sqrt(r2);
     const T hx = dx * inv_r, hy = dy * inv_r, hz = dz * inv_r;
     const T vr = ux * hx + uy * hy + uz * hz;
-    const T f = gm_beta * inv_r * inv_r;
+    const T f = gm * beta[i] * inv_r * inv_r;
     ax[i] += f * (hx - (vr * hx + ux) * inv_c);
     ay[i] += f * (hy - (vr * hy + uy) * inv_c);
     az[i] += f * (hz - (vr * hz + uz) * inv_c);
@@ -49,29 +49,34 @@ void add_radiation(std::size_t n, const T* __restrict x, const T* __restrict y,
 }
 }  // namespace detail
 
-/// Radiation pressure and PR drag for grains of one beta (see the header).
+/// Radiation pressure and PR drag on grains, each with its own beta (the
+/// particles' beta array; see the header). With pr_drag = false only the
+/// radial pressure acts.
+///
+///   keeler::radiation_force<> rad;                      // pressure and PR drag
+///   keeler::radiation_force<> pressure{.pr_drag = false};
+///
+/// The radial pressure +beta G M_star (r - r_star)/|r - r_star|^3 is the
+/// policy's central fraction phi = beta: an integrator with a Kepler drift
+/// may carry it in the drift as G M (1 - beta) (docs/forces.md).
 template <class T = double>
 struct radiation_force {
   static constexpr bool velocity_dependent = true;
   static constexpr bool star_only = true;  ///< reads body 0 only
-  T beta = T(0);
-  T c = constants::c_v<T>;  ///< speed of light, au/yr
+  static constexpr bool uses_beta = true;
   bool pr_drag = true;
-
-  explicit radiation_force(T beta_, bool with_pr_drag = true, T c_ = constants::c_v<T>)
-      : beta(beta_), c(c_), pr_drag(with_pr_drag) {
-    detail::require_finite("radiation_force", "beta", beta_);
-    detail::require(beta_ >= T(0), "radiation_force", "beta", beta_, "must be >= 0");
-    detail::require(c_ > T(0), "radiation_force", "c", c_, "must be > 0");
-  }
 
   void add_acceleration(const body_field<T>& field, const particle_view<T>& p,
                         const acceleration_view<T>& a) const {
-    if (beta == T(0)) return;
     const vec3<T>& s = field.position[0];
     const vec3<T>& sv = field.velocity[0];
-    detail::add_radiation(p.n, p.x, p.y, p.z, p.vx, p.vy, p.vz, a.ax, a.ay, a.az, s.x(), s.y(), s.z(),
-                          sv.x(), sv.y(), sv.z(), field.gm[0] * beta, pr_drag ? T(1) / c : T(0));
+    detail::add_radiation(p.n, p.x, p.y, p.z, p.vx, p.vy, p.vz, p.beta, a.ax, a.ay, a.az, s.x(), s.y(),
+                          s.z(), sv.x(), sv.y(), sv.z(), field.gm[0],
+                          pr_drag ? T(1) / constants::c_v<T> : T(0));
+  }
+
+  void add_central_fraction(const particle_view<T>& p, T* phi) const {
+    for (std::size_t i = 0; i < p.n; ++i) phi[i] += p.beta[i];
   }
 };
 

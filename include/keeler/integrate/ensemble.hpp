@@ -1,131 +1,195 @@
-// keeler/integrate/ensemble.hpp — long Wisdom-Holman runs in checkpointed
-// chunks: a run of 10^8 yr that stops (killed, out of time, a power cut)
-// loses at most the chunk in progress and goes on from its last checkpoint.
+// keeler/integrate/ensemble.hpp — long runs in checkpointed chunks, for any
+// integrator of the common shape: a run of 10^8 yr that stops (killed, out
+// of time, a power cut) loses at most the chunk in progress and goes on from
+// its last checkpoint.
 //
-// The run is cut into chunks of chunk_steps steps. Every chunk starts a
-// fresh wisdom_holman from the heliocentric states written at the end of the
-// previous chunk (io/checkpoint.hpp) — also when nothing was interrupted —
-// so a resumed run is bitwise the same as an uninterrupted one. (The
-// restart synchronizes the velocities at each chunk boundary, exactly for
-// gravity; for velocity-dependent kicks see wisdom_holman's
-// particles_heliocentric.) A checkpoint records the particles, the planets,
-// the removals so far (times from the run's start), the steps done, and a
-// fingerprint of the run (dt, chunk_steps, the starting particle count, the
-// planets' GMs, and whatever the caller adds); continuing a checkpoint with
-// another fingerprint is refused.
+// The span [t0, t1] is cut into chunks of `chunk` years (the last one
+// shorter). After each chunk the particles, the removals so far, the time
+// reached and, for planets the integrator carries (nbody_planets in the
+// Wisdom-Holman map), the planets are written as one checkpoint
+// (io/checkpoint.hpp); every chunk starts from the checkpointed states —
+// also when nothing was interrupted — so a resumed run is bitwise the same
+// as an uninterrupted one. A checkpoint carries a fingerprint of the run
+// (the integrator's own: its kind, options and masses; the span, the chunk
+// and the starting particle count; and whatever the caller adds, e.g. the
+// seed of its initial conditions); continuing a checkpoint with another
+// fingerprint is refused. For the Wisdom-Holman map choose a chunk that is
+// a whole number of steps, or each chunk ends with a shorter step.
 //
-//   auto r = keeler::run_wisdom_holman_checkpointed(gm_star, planets, start, dt,
-//                                                   total_steps, chunk_steps, "run1/step1");
+//   keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star, planets), {.dt = dt, .threads = 2},
+//                            keeler::no_force{}, keeler::hill_or_distance(1000.0));
+//   auto r = keeler::run_checkpointed(wh, parents, 0.0, 1e8, {.dir = "run1/step1", .chunk = 1e6});
+//
+// An observer sees the requested times of the chunks this call computes
+// (t0 in the first chunk, then (t_k, t_k+1] in each): observations of
+// chunks read back from a checkpoint are not repeated.
 #pragma once
 
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/core/particle_batch.hpp>
-#include <keeler/forces/point_mass_gravity.hpp>
+#include <keeler/forces/planetary_system.hpp>
+#include <keeler/integrate/observer.hpp>
 #include <keeler/integrate/removal.hpp>
-#include <keeler/integrate/wisdom_holman.hpp>
 #include <keeler/io/checkpoint.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
 
+/// The common shape of keeler's integrators (wisdom_holman, bulirsch_stoer):
+/// constructed from (system, options, force, removal), advancing a
+/// heliocentric batch in place from t0 to t1 with an optional observer.
+template <class I>
+concept integrator = requires(I& i, particle_batch<typename I::scalar_type>& b, typename I::scalar_type t) {
+  typename I::scalar_type;
+  typename I::system_type;
+  typename I::options_type;
+  typename I::stats_type;
+  { i.integrate(b, t, t) } -> std::same_as<typename I::stats_type>;
+  { i.integrate(b, t, t, no_observer{}) } -> std::same_as<typename I::stats_type>;
+  { i.removals() } -> std::convertible_to<const std::vector<removal_record<typename I::scalar_type>>&>;
+  { i.system() } -> std::convertible_to<const typename I::system_type&>;
+  { i.fingerprint() } -> std::same_as<std::vector<double>>;
+};
+
+/// Where and how a checkpointed run keeps its work.
+template <class T = double>
+struct checkpoint_plan {
+  std::filesystem::path dir{};       ///< the checkpoint directory (created)
+  T chunk = T(0);                    ///< years per chunk, > 0
+  std::vector<double> fingerprint{}; ///< the caller's part of the run's fingerprint
+  std::size_t max_chunks = std::numeric_limits<std::size_t>::max();  ///< chunks this call may compute
+};
+
 /// Where a checkpointed run stands.
 template <class T = double>
 struct checkpointed_run {
-  particle_batch<T> particles;            ///< heliocentric, synchronized
-  std::vector<massive_body<T>> planets;   ///< heliocentric
-  std::vector<removal_record<T>> removals;
-  std::uint64_t steps = 0;                ///< steps done since the start
-  std::size_t chunks_run = 0;             ///< chunks computed by this call (0: all read)
-  T time(T dt) const { return T(steps) * dt; }
+  particle_batch<T> particles;              ///< heliocentric, at t
+  std::vector<removal_record<T>> removals;  ///< all so far, times absolute
+  T t = T(0);                               ///< the time reached
+  std::size_t chunks_run = 0;               ///< chunks computed by this call (0: all read)
+  bool finished = false;                    ///< t = t1
 };
 
-/// Runs the Wisdom-Holman map for total_steps steps of dt in chunks of
-/// chunk_steps, checkpointing into dir after each chunk and resuming from
-/// dir's checkpoint if there is one (see the header). At most max_chunks
-/// chunks are computed by this call. extra_fingerprint joins the run's own.
-template <class T = double, class Force = point_mass_gravity,
-          class Removal = removal_rules<hill_sphere_rule<T>, beyond_distance_rule<T>>>
-checkpointed_run<T> run_wisdom_holman_checkpointed(
-    T gm_star, const std::vector<massive_body<T>>& planets, const particle_batch<T>& start, T dt,
-    std::uint64_t total_steps, std::uint64_t chunk_steps, const std::filesystem::path& dir,
-    Removal removal = Removal{}, Force force = Force{}, wisdom_holman_options options = {},
-    const std::vector<double>& extra_fingerprint = {},
-    std::size_t max_chunks = std::numeric_limits<std::size_t>::max()) {
-  constexpr const char* where = "run_wisdom_holman_checkpointed";
-  detail::require(chunk_steps >= 1, where, "chunk_steps", chunk_steps, "must be >= 1");
-  std::vector<double> fp = {double(dt), double(chunk_steps), double(start.size()), double(gm_star)};
-  for (const auto& p : planets) fp.push_back(double(p.gm));
-  fp.insert(fp.end(), extra_fingerprint.begin(), extra_fingerprint.end());
+namespace detail {
+
+inline npy_array<double> removal_rows(const std::vector<removal_record<double>>& rs) {
+  npy_array<double> a;
+  a.shape = {rs.size(), 11};
+  for (const auto& r : rs)
+    for (double v : {double(r.id), r.t, double(int(r.cause)), double(r.body), r.heliocentric.r.x(),
+                     r.heliocentric.r.y(), r.heliocentric.r.z(), r.heliocentric.v.x(), r.heliocentric.v.y(),
+                     r.heliocentric.v.z(), r.beta})
+      a.data.push_back(v);
+  return a;
+}
+
+inline std::vector<removal_record<double>> removals_from_rows(const npy_array<double>& a) {
+  if (a.shape.size() != 2 || a.shape[1] != 11)
+    throw file_error("checkpoint: removals must have shape (n, 11)");
+  std::vector<removal_record<double>> out;
+  for (std::size_t i = 0; i < a.shape[0]; ++i) {
+    const double* r = &a.data[i * 11];
+    removal_record<double> rec;
+    rec.id = std::int64_t(r[0]), rec.t = r[1], rec.cause = removal_cause(int(r[2])), rec.body = std::int32_t(r[3]);
+    rec.heliocentric = {{r[4], r[5], r[6]}, {r[7], r[8], r[9]}};
+    rec.beta = r[10];
+    out.push_back(rec);
+  }
+  return out;
+}
+
+}  // namespace detail
+
+/// Runs integ from t0 to t1 in checkpointed chunks (see the header),
+/// resuming from plan.dir's checkpoint if there is one.
+template <integrator I, class Observer = no_observer>
+  requires(std::is_same_v<typename I::scalar_type, double>)
+checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>& start, double t0, double t1,
+                                          const checkpoint_plan<double>& plan, Observer&& obs = Observer{}) {
+  using T = double;
+  using S = typename I::system_type;
+  constexpr bool carries_planets = is_nbody_planets_v<S>;
+  constexpr const char* where = "run_checkpointed";
+  detail::require_finite(where, "t0", t0);
+  detail::require_finite(where, "t1", t1);
+  detail::require_finite(where, "plan.chunk", plan.chunk);
+  detail::require(plan.chunk > T(0), where, "plan.chunk", plan.chunk, "must be > 0 (yr)");
+  std::vector<double> fp = integ.fingerprint();
+  for (double v : {t0, t1, plan.chunk, double(start.size())}) fp.push_back(v);
+  fp.insert(fp.end(), plan.fingerprint.begin(), plan.fingerprint.end());
+  const T dir = t1 >= t0 ? T(1) : T(-1);
+  const auto chunks = std::uint64_t(std::max(T(0), std::ceil(std::abs(t1 - t0) / plan.chunk - T(1e-9))));
+  auto chunk_end = [&](std::uint64_t k) { return k >= chunks ? t1 : t0 + dir * T(k) * plan.chunk; };
 
   checkpointed_run<T> run;
-  if (const auto c = read_checkpoint(dir)) {
-    const auto& f = c->at("fingerprint");
-    if (f.data != fp)
-      throw invalid_input(std::string(where) + ": the checkpoint in '" + dir.string() +
-                          "' belongs to a run with other settings (dt, chunk_steps, particles, masses or "
-                          "the caller's fingerprint): remove it or use another directory");
-    run.steps = std::uint64_t(c->at("steps").data.at(0));
+  std::uint64_t done = 0;
+  if (const auto c = read_checkpoint(plan.dir)) {
+    if (c->at("fingerprint").data != fp)
+      throw invalid_input(std::string(where) + ": the checkpoint in '" + plan.dir.string() +
+                          "' belongs to a run with other settings (integrator, options, masses, span, chunk, "
+                          "particles or the caller's fingerprint): remove it or use another directory");
+    done = std::uint64_t(c->at("chunks").data.at(0));
     run.particles = batch_from_rows<T>(c->at("particles"));
-    const auto& b = c->at("planets");
-    for (std::size_t i = 0; i < b.shape.at(0); ++i) {
-      const double* r = &b.data[i * 7];
-      run.planets.push_back({T(r[0]), {{T(r[1]), T(r[2]), T(r[3])}, {T(r[4]), T(r[5]), T(r[6])}}});
-    }
-    const auto& rm = c->at("removals");
-    for (std::size_t i = 0; i < rm.shape.at(0); ++i) {
-      const double* r = &rm.data[i * 10];
-      removal_record<T> rec;
-      rec.id = std::int64_t(r[0]), rec.t = T(r[1]), rec.cause = removal_cause(int(r[2]));
-      rec.body = std::int32_t(r[3]);
-      rec.heliocentric = {{T(r[4]), T(r[5]), T(r[6])}, {T(r[7]), T(r[8]), T(r[9])}};
-      run.removals.push_back(rec);
+    run.removals = detail::removals_from_rows(c->at("removals"));
+    if constexpr (carries_planets) {
+      const auto& b = c->at("planets");
+      std::vector<massive_body<T>> p;
+      for (std::size_t i = 0; i < b.shape.at(0); ++i) {
+        const double* r = &b.data[i * 7];
+        p.push_back({r[0], {{r[1], r[2], r[3]}, {r[4], r[5], r[6]}}});
+      }
+      integ.reset_system(S(integ.system().gm_star(), std::move(p), chunk_end(done)));
     }
   } else {
     run.particles = start;
-    run.planets = planets;
   }
-  while (run.steps < total_steps && run.chunks_run < max_chunks) {
-    const std::uint64_t n = std::min(chunk_steps, total_steps - run.steps);
-    wisdom_holman<T, Force, Removal> wh(gm_star, run.planets, run.particles, dt, removal, force, options);
-    wh.step(n);
-    const T t0 = T(run.steps) * dt;
-    for (auto rec : wh.removals()) {
-      rec.t += t0;
-      run.removals.push_back(rec);
+  run.t = chunk_end(done);
+  while (done < chunks && run.chunks_run < plan.max_chunks) {
+    const T a = chunk_end(done), b = chunk_end(done + 1);
+    const std::size_t before = integ.removals().size();
+    if constexpr (std::is_same_v<std::remove_cvref_t<Observer>, no_observer>) {
+      integ.integrate(run.particles, a, b);
+    } else {
+      // This chunk's share of the observer's times.
+      auto share = observe_at(std::vector<T>{}, [&](T t, const particle_batch<T>& p) { obs(t, p); });
+      for (const T t : obs.times(a, b))
+        if (done == 0 || t != a) share.at.push_back(t);
+      integ.integrate(run.particles, a, b, share);
     }
-    run.particles = wh.particles_heliocentric();
-    const auto pl = wh.planets_heliocentric();
-    for (std::size_t j = 0; j < pl.size(); ++j) run.planets[j].heliocentric = pl[j];
-    run.steps += n;
-    ++run.chunks_run;
+    run.removals.insert(run.removals.end(), integ.removals().begin() + std::ptrdiff_t(before), integ.removals().end());
+    ++done, ++run.chunks_run;
+    run.t = b;
 
     checkpoint c;
     c.arrays["fingerprint"] = {{fp.size()}, fp};
-    c.arrays["steps"] = {{1}, {double(run.steps)}};
+    c.arrays["chunks"] = {{1}, {double(done)}};
     c.arrays["particles"] = batch_rows(run.particles);
-    auto& b = c.arrays["planets"];
-    b.shape = {run.planets.size(), 7};
-    for (const auto& q : run.planets)
-      for (double v : {double(q.gm), double(q.heliocentric.r.x()), double(q.heliocentric.r.y()),
-                       double(q.heliocentric.r.z()), double(q.heliocentric.v.x()), double(q.heliocentric.v.y()),
-                       double(q.heliocentric.v.z())})
-        b.data.push_back(v);
-    auto& rm = c.arrays["removals"];
-    rm.shape = {run.removals.size(), 10};
-    for (const auto& r : run.removals)
-      for (double v : {double(r.id), double(r.t), double(int(r.cause)), double(r.body),
-                       double(r.heliocentric.r.x()), double(r.heliocentric.r.y()), double(r.heliocentric.r.z()),
-                       double(r.heliocentric.v.x()), double(r.heliocentric.v.y()), double(r.heliocentric.v.z())})
-        rm.data.push_back(v);
-    write_checkpoint(dir, c);
+    c.arrays["removals"] = detail::removal_rows(run.removals);
+    if constexpr (carries_planets) {
+      auto& p = c.arrays["planets"];
+      const auto& sys = integ.system();
+      p.shape = {sys.planets(), 7};
+      for (std::size_t j = 0; j < sys.planets(); ++j) {
+        const auto& q = sys.planet(j);
+        for (double v : {q.gm, q.heliocentric.r.x(), q.heliocentric.r.y(), q.heliocentric.r.z(), q.heliocentric.v.x(),
+                         q.heliocentric.v.y(), q.heliocentric.v.z()})
+          p.data.push_back(v);
+      }
+    }
+    write_checkpoint(plan.dir, c);
   }
+  run.finished = done >= chunks;
   return run;
 }
 

@@ -1,18 +1,24 @@
 // keeler/integrate/removal.hpp — removal conditions for test particles, shared
 // by the integrators, and the record each removal leaves.
 //
-// A removal rule is a small value type:
+// A removal rule is a small, default-constructible value type (concept
+// removal_rule):
 //
 //   | expression                                 | meaning                                   |
 //   |--------------------------------------------|-------------------------------------------|
-//   | R::cause                                   | constexpr removal_cause it reports        |
-//   | r.flag(field, particles, cause_out)        | sets cause_out[i] = R::cause where the    |
-//   |                                            | rule removes particle i and cause_out[i]  |
-//   |                                            | is still removal_cause::none              |
+//   | R{}                                        | a rule with its defaults                  |
+//   | r.flag(field, particles, cause, body)      | sets cause[i] (and body[i], the planet    |
+//   |                                            | for a Hill-sphere removal) where the rule |
+//   |                                            | removes particle i and cause[i] is still  |
+//   |                                            | removal_cause::none                       |
 //
 // Rules compose with removal_rules<R...> (checked in order; the first rule
-// that fires names the cause). Positions are in the field's frame; body 0 of
-// the field is the star.
+// that fires names the cause); removal_rules<> = no_removal removes nothing
+// and is every integrator's default. The paper's pair — a planet's Hill
+// sphere or beyond r_max — is hill_or_distance_removal, made by
+// keeler::hill_or_distance(r_max). Positions are in the field's frame; body
+// 0 of the field is the star. Every integrator checks the rules after each
+// step and records each removal in one removal_record type.
 #pragma once
 
 #include <keeler/core/config.hpp>
@@ -20,8 +26,12 @@
 #include <keeler/core/vector.hpp>
 #include <keeler/forces/force.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
+#include <limits>
+#include <vector>
 #include <string_view>
 #include <tuple>
 #include <utility>
@@ -47,8 +57,8 @@ constexpr std::string_view name(removal_cause c) {
   return "unknown";
 }
 
-/// What is kept of a removed particle: its id, the time and cause, and its
-/// heliocentric state at that time (au, au/yr).
+/// What is kept of a removed particle: its id and beta, the time and cause,
+/// and its heliocentric state at that time (au, au/yr).
 template <class T = double>
 struct removal_record {
   std::int64_t id = 0;
@@ -56,7 +66,19 @@ struct removal_record {
   removal_cause cause = removal_cause::none;
   std::int32_t body = -1;  ///< the planet for hill_sphere (index in the field), else -1
   cartesian_state<T> heliocentric;
+  T beta = T(0);
 };
+
+namespace detail {
+/// Records in the order of the run (by time in the direction dir = +-1,
+/// then id): the order every integrator reports them in.
+template <class T>
+void sort_removals(std::vector<removal_record<T>>& r, T dir) {
+  std::sort(r.begin(), r.end(), [dir](const auto& a, const auto& b) {
+    return a.t != b.t ? dir * a.t < dir * b.t : a.id < b.id;
+  });
+}
+}  // namespace detail
 
 /// Removes particles inside a planet's Hill sphere,
 /// R_H = factor * (m_pl / (3 M_star))^(1/3) a_pl (the field's hill_radius
@@ -76,7 +98,8 @@ struct hill_sphere_rule {
   T factor = T(1);
   T lookback = T(0);
 
-  explicit hill_sphere_rule(T f = T(1), T lookback_yr = T(0)) : factor(f), lookback(lookback_yr) {
+  hill_sphere_rule() = default;
+  explicit hill_sphere_rule(T f, T lookback_yr = T(0)) : factor(f), lookback(lookback_yr) {
     detail::require_finite("hill_sphere_rule", "factor", f);
     detail::require(f > T(0), "hill_sphere_rule", "factor", f, "must be > 0");
     detail::require_finite("hill_sphere_rule", "lookback", lookback_yr);
@@ -122,12 +145,14 @@ struct hill_sphere_rule {
   }
 };
 
-/// Removes particles farther than r_max from the star.
+/// Removes particles farther than r_max from the star (by default no
+/// particle: r_max = infinity).
 template <class T = double>
 struct beyond_distance_rule {
   static constexpr removal_cause cause = removal_cause::beyond_r_max;
-  T r_max;
+  T r_max = std::numeric_limits<T>::infinity();
 
+  beyond_distance_rule() = default;
   explicit beyond_distance_rule(T r) : r_max(r) {
     detail::require(r > T(0), "beyond_distance_rule", "r_max", r, "must be > 0");
   }
@@ -161,10 +186,27 @@ struct removal_rules {
   }
 };
 
-/// No removal at all.
-struct no_removal {
-  template <class T>
-  void flag(const body_field<T>&, const particle_view<T>&, removal_cause*, std::int32_t*) const {}
-};
+/// No removal at all (every integrator's default).
+using no_removal = removal_rules<>;
+
+/// The paper's removal (Chiang et al. 2009, sec. 3.1.1): inside a planet's
+/// Hill sphere, or farther than r_max from the star.
+template <class T = double>
+using hill_or_distance_removal = removal_rules<hill_sphere_rule<T>, beyond_distance_rule<T>>;
+
+/// hill_or_distance_removal with r_max (au) and, optionally, the Hill-sphere
+/// check along each step's track (lookback, yr; see hill_sphere_rule).
+template <class T = double>
+hill_or_distance_removal<T> hill_or_distance(T r_max, T lookback = T(0)) {
+  return hill_or_distance_removal<T>{hill_sphere_rule<T>{T(1), lookback}, beyond_distance_rule<T>{r_max}};
+}
+
+/// What a removal rule must provide (see the header's table).
+template <class R, class T = double>
+concept removal_rule =
+    std::copy_constructible<R> && std::default_initializable<R> &&
+    requires(const R& r, const body_field<T>& f, const particle_view<T>& p, removal_cause* c, std::int32_t* b) {
+      r.flag(f, p, c, b);
+    };
 
 KEELER_NAMESPACE_END

@@ -1,5 +1,5 @@
-// keeler/integrate/wisdom_holman.hpp — the Wisdom-Holman map for a star,
-// massive planets and massless test particles.
+// keeler/integrate/wisdom_holman.hpp — the Wisdom-Holman map for massless
+// test particles in a planetary system.
 //
 // References: Wisdom & Holman (1991), AJ 102, 1528 (the map); Rein & Tamayo
 // (2015), MNRAS 452, 376 (WHFast: Jacobi coordinates, the Kepler drift as a
@@ -7,90 +7,101 @@
 // the Kepler terms). swift_whm (Levison & Duncan 1994) is the code Chiang et
 // al. (2009) used for their Step 1.
 //
-// Coordinates. The massive bodies (star = body 0, planets 1..N) use Jacobi
-// coordinates: planet i relative to the barycentre of bodies 0..i-1, with
-// eta_i = G (m_0 + ... + m_i). Test particles are massless, so each is the
-// outermost Jacobi body of its own (star + planets + particle) system: its
-// Jacobi coordinate is its position relative to the barycentre of the massive
-// bodies, i.e. it is integrated in the barycentric (inertial) frame.
-//
+// The planetary system (forces/planetary_system.hpp) decides the frame:
+//  - nbody_planets: the map integrates the star and planets itself, in
+//    Jacobi coordinates (planet i relative to the barycentre of bodies
+//    0..i-1, eta_i = G (m_0 + ... + m_i)). A massless test particle is the
+//    outermost Jacobi body of its own system: it is integrated in the
+//    barycentric (inertial) frame with a Kepler drift about GM = eta_N;
+//  - an ephemeris (fixed_orbit_planets, planet_ephemeris): the planets are
+//    known at every step end; the particles are integrated in the
+//    heliocentric frame with a Kepler drift about GM_star, and the kick
+//    carries the planets' direct terms and the indirect term.
 // Splitting H = H_Kepler + H_interaction (Wisdom & Holman 1991, eqs. 8-13):
-//   H_Kepler       : planet i on a Kepler orbit with GM = eta_i about the
-//                    barycentre of the bodies inside it; a test particle on a
-//                    Kepler orbit with GM = eta_N (the whole system's mass)
-//                    about the barycentre;
-//   H_interaction  : depends on positions only. Its kick on planet i is
-//                    a'_i + eta_i r'_i / |r'_i|^3 (a'_i the Jacobi acceleration
-//                    from full N-body gravity; Rein & Tamayo 2015, eq. 15); on a
-//                    test particle it is the force policy (point_mass_gravity:
-//                    direct gravity of every massive body minus the monopole
-//                    eta_N rho / |rho|^3, since the drift carries the monopole;
-//                    for dust, the drift's GM is eta_N (1 - beta) and a
-//                    radiation policy adds the radiation force in the kick).
+// the Kepler part is advanced exactly (keeler::kepler_drift, batched); the
+// interaction is a kick: on planet i, a'_i + eta_i r'_i / |r'_i|^3 (a'_i the
+// Jacobi acceleration of full N-body gravity; Rein & Tamayo 2015, eq. 15);
+// on a test particle, the gravity of every massive body minus the Kepler
+// term the drift carries (forces/point_mass_gravity.hpp), plus the force
+// policy. A policy's central fraction phi (radiation pressure: beta) moves
+// into the particle's drift, GM - phi G M_star, and out of the kick: each
+// grain's drift carries its own reduced GM.
 //
-// The map is kick-drift-kick (second order): kicks fall on step boundaries,
-// where the planets' positions are known exactly, so the test particles'
-// kicks need the planets only at those instants; consecutive half kicks are
-// merged into one full kick per step (one force evaluation per step), and the
-// state is synchronized (the pending half kick undone) only when it is read.
+// The map is kick-drift-kick (second order) over the steps from t0 to t1:
+// whole steps of dt, and a last, shorter step if t1 - t0 is not a multiple
+// of dt. Consecutive half kicks are merged into one kick per step end (one
+// force evaluation per step); the last half kick ends the call
+// synchronized. A velocity-dependent force makes the kick the flow of
+// dv/dt = a(r, v) at fixed r; with the opt-in midpoint_kick<F> it is applied
+// by the explicit midpoint rule, the velocity-dependent terms evaluated twice
+// (second order, not symplectic); without the opt-in the map refuses such a
+// policy at compile time.
 //
 // Work and threads. The planets do not feel the test particles, so their
 // evolution is computed first for a segment of steps, storing the massive
-// bodies' positions at each step boundary; then the test particles are split
-// into contiguous chunks, one per thread, and each chunk runs the whole
-// segment on its own (batched Kepler drift, vectorized kick). A particle's
-// result does not depend on the chunk it is in, so results are bitwise the
-// same for any thread count; removed particles are compacted out of their
-// chunk in order, so the order of survivors is the input order.
+// bodies at each step end; then the test particles are split into
+// contiguous chunks, one per thread, and each chunk runs the whole segment
+// on its own. A particle's result does not depend on the chunk it is in, so
+// results are bitwise the same for any thread count; removed particles are
+// compacted out in order, so survivors keep the input order.
+//
+// Observers see the particles synchronized at the requested times: at a
+// step end the state is the drifted one plus the half kick; a time between
+// two step ends is reached by a partial step (kick, drift, kick) on a copy
+// of the particles from the step end before it, the planets taken there by
+// the same partial step, so the run itself is untouched.
 //
 // Removal: after each drift the removal rules flag particles (inside a Hill
 // sphere, beyond r_max); a flagged particle is recorded with its id, time,
-// cause and heliocentric state (velocity synchronized) and dropped. A particle
-// whose Kepler solve fails is removed with cause solver_failure instead of
-// ending the run.
+// cause and heliocentric state (velocity synchronized) and dropped. A
+// particle whose Kepler solve fails is removed with cause solver_failure.
 #pragma once
 
 #include <keeler/core/config.hpp>
+#include <keeler/core/detail/parallel.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/core/kepler_drift.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/core/vector.hpp>
 #include <keeler/forces/force.hpp>
+#include <keeler/forces/planetary_system.hpp>
 #include <keeler/forces/point_mass_gravity.hpp>
+#include <keeler/integrate/observer.hpp>
 #include <keeler/integrate/removal.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <exception>
 #include <numeric>
 #include <span>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
 
-/// Options of the Wisdom-Holman integrator.
+/// Options of the Wisdom-Holman map (designated initializers: {.dt = 41.07, .threads = 2}).
+template <class T = double>
 struct wisdom_holman_options {
+  T dt = T(0);                       ///< the step (yr), > 0; the direction is that of t1 - t0
   unsigned threads = 1;              ///< threads for the test particles (>= 1)
   std::size_t segment_steps = 1024;  ///< steps the planets run ahead of the particles
-  /// The test particles' Kepler drift uses GM_total times this factor: 1 - beta
-  /// for dust grains, whose radial radiation pressure then rides in the exact
-  /// drift while the kick adds radiation minus that part (see docs/forces.md).
-  double particle_gm_factor = 1.0;
+};
+
+/// Counts of one integrate() call.
+struct wisdom_holman_stats {
+  std::uint64_t steps = 0;             ///< steps taken (the last may be partial)
+  std::uint64_t universal_drifts = 0;  ///< particle drifts that needed the universal solver
 };
 
 namespace detail {
 
-/// Jacobi coordinates of bodies 0..N from inertial ones (index 0 unused in the
-/// result: it would be the barycentre). The same linear map transforms
-/// velocities and accelerations.
+/// Jacobi coordinates of bodies 0..N from inertial ones (index 0 of the
+/// result: the barycentre). The same linear map transforms velocities and
+/// accelerations.
 template <class T>
-void inertial_to_jacobi(std::span<const T> gm, std::span<const vec3<T>> in,
-                        std::span<vec3<T>> out) {
+void inertial_to_jacobi(std::span<const T> gm, std::span<const vec3<T>> in, std::span<vec3<T>> out) {
   vec3<T> weighted = gm[0] * in[0];
   T mass = gm[0];
   out[0] = vec3<T>::Zero();
@@ -99,13 +110,13 @@ void inertial_to_jacobi(std::span<const T> gm, std::span<const vec3<T>> in,
     weighted += gm[i] * in[i];
     mass += gm[i];
   }
-  out[0] = weighted / mass;  // the barycentre (position) or its motion
+  out[0] = weighted / mass;
 }
 
 /// Inertial coordinates from Jacobi ones, with the barycentre at jac[0].
 template <class T>
-void jacobi_to_inertial(std::span<const T> gm, std::span<const T> eta,
-                        std::span<const vec3<T>> jac, std::span<vec3<T>> out) {
+void jacobi_to_inertial(std::span<const T> gm, std::span<const T> eta, std::span<const vec3<T>> jac,
+                        std::span<vec3<T>> out) {
   vec3<T> centre = jac[0];  // barycentre of bodies 0..i
   for (std::size_t i = gm.size() - 1; i >= 1; --i) {
     const vec3<T> inner = centre - (gm[i] / eta[i]) * jac[i];  // barycentre of 0..i-1
@@ -115,194 +126,113 @@ void jacobi_to_inertial(std::span<const T> gm, std::span<const T> eta,
   out[0] = centre;
 }
 
-/// How many of the n causes are not removal_cause::none (a vectorized count,
-/// so the common step without removals costs one pass over bytes).
+/// How many of the n causes are not removal_cause::none (a vectorized count).
 inline std::size_t count_flagged(std::size_t n, const removal_cause* __restrict c) {
   std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) k += c[i] != removal_cause::none;
   return k;
 }
 
-/// v[i] += h a[i] (restrict parameters: the loop vectorizes).
+/// out[i] = v[i] + h a[i] (restrict parameters: the loop vectorizes).
 template <class T>
-void add_scaled(std::size_t n, T* __restrict v, const T* __restrict a, T h) {
-  for (std::size_t i = 0; i < n; ++i) v[i] += h * a[i];
+void add_scaled(std::size_t n, T* __restrict out, const T* __restrict v, const T* __restrict a, T h) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = v[i] + h * a[i];
 }
 
-}  // namespace detail
-
-/// The Wisdom-Holman map; see the header comment.
-///
-///   keeler::wisdom_holman<> wh(gm_star, {{gm_planet, planet_state}}, particles,
-///                              15000 * keeler::constants::day,
-///                              keeler::wh_default_removal<>(1000.0));
-///   wh.integrate(1e8);
-///   auto survivors = wh.particles_heliocentric();
-template <class T = double, class Force = point_mass_gravity,
-          class Removal = removal_rules<hill_sphere_rule<T>, beyond_distance_rule<T>>>
-class wisdom_holman {
+/// The star and planets integrated by the map itself (nbody_planets), in
+/// Jacobi coordinates.
+template <class T>
+class wh_jacobi_planets {
  public:
-  using scalar_type = T;
-
-  /// Star of GM gm_star at the origin of the heliocentric frame, planets and
-  /// particles given heliocentric; dt the step (yr), negative to go backward.
-  wisdom_holman(T gm_star, std::vector<massive_body<T>> planets,
-                const particle_batch<T>& particles_heliocentric, T dt, Removal removal = Removal{},
-                Force force = Force{}, wisdom_holman_options options = {})
-      : dt_(dt), removal_(std::move(removal)), force_(std::move(force)), options_(options) {
-    constexpr const char* where = "wisdom_holman";
-    detail::require_finite(where, "dt", dt);
-    detail::require(dt != T(0), where, "dt", dt, "must be nonzero (negative integrates backward)");
-    detail::require_finite(where, "gm_star", gm_star);
-    detail::require(gm_star > T(0), where, "gm_star", gm_star, "must be > 0");
-    detail::require(options.threads >= 1, where, "options.threads", options.threads,
-                    "must be >= 1");
-    detail::require(options.segment_steps >= 1, where, "options.segment_steps",
-                    options.segment_steps, "must be >= 1");
-    detail::require(options.particle_gm_factor > 0 && options.particle_gm_factor <= 1, where,
-                    "options.particle_gm_factor", options.particle_gm_factor,
-                    "must satisfy 0 < factor <= 1 (1 - beta)");
-    const std::size_t nb = planets.size() + 1;
-    gm_.resize(nb);
-    eta_.resize(nb);
-    gm_[0] = gm_star;
-    std::vector<vec3<T>> r(nb), v(nb);
-    r[0] = v[0] = vec3<T>::Zero();
-    for (std::size_t i = 1; i < nb; ++i) {
-      const auto& p = planets[i - 1];
-      detail::require_finite(where, "planet gm", p.gm);
-      detail::require(p.gm >= T(0), where, "planet gm", p.gm, "must be >= 0");
-      detail::check_state(where, p.heliocentric.r, p.heliocentric.v);
-      gm_[i] = p.gm;
-      r[i] = p.heliocentric.r;
-      v[i] = p.heliocentric.v;
-    }
+  explicit wh_jacobi_planets(const nbody_planets<T>& s) {
+    const std::size_t nb = s.planets() + 1;
+    gm_.resize(nb), eta_.resize(nb);
+    gm_[0] = s.gm_star();
+    for (std::size_t j = 0; j < s.planets(); ++j) gm_[j + 1] = s.planet_gm(j);
     std::partial_sum(gm_.begin(), gm_.end(), eta_.begin());
-    // Heliocentric -> barycentric: subtract the barycentre and its velocity.
-    vec3<T> rc = vec3<T>::Zero(), vc = vec3<T>::Zero();
-    for (std::size_t i = 0; i < nb; ++i) rc += gm_[i] * r[i], vc += gm_[i] * v[i];
-    rc /= eta_.back(), vc /= eta_.back();
-    for (std::size_t i = 0; i < nb; ++i) r[i] -= rc, v[i] -= vc;
-    rj_.resize(nb);
-    vj_.resize(nb);
-    detail::inertial_to_jacobi<T>(gm_, r, rj_);
-    detail::inertial_to_jacobi<T>(gm_, v, vj_);
+    std::vector<vec3<T>> r, v;
+    std::vector<T> m;
+    s.barycentric(r, v, m);
+    rj_.resize(nb), vj_.resize(nb);
+    inertial_to_jacobi<T>(gm_, r, rj_);
+    inertial_to_jacobi<T>(gm_, v, vj_);
     rj_[0] = vj_[0] = vec3<T>::Zero();
-    // Test particles into the barycentric frame, split into chunks.
-    const std::size_t n = particles_heliocentric.size();
-    const std::size_t nchunks = std::max<std::size_t>(1, std::min<std::size_t>(options.threads, n));
-    chunks_.resize(nchunks);
-    for (std::size_t c = 0; c < nchunks; ++c) {
-      const std::size_t lo = n * c / nchunks, hi = n * (c + 1) / nchunks;
-      chunks_[c].reserve(hi - lo);
-      for (std::size_t i = lo; i < hi; ++i) {
-        auto s = particles_heliocentric.state(i);
-        chunks_[c].push_back(particles_heliocentric.id(i), s.r + r[0], s.v + v[0]);
-      }
-    }
   }
 
-  /// Current time (yr since the start) and number of steps taken.
-  T time() const noexcept { return T(steps_) * dt_; }
-  std::uint64_t steps() const noexcept { return steps_; }
-  T dt() const noexcept { return dt_; }
-  /// Test particles still integrated.
-  std::size_t size() const noexcept {
-    std::size_t n = 0;
-    for (const auto& c : chunks_) n += c.size();
-    return n;
+  std::size_t bodies() const noexcept { return gm_.size(); }
+  T total_gm() const noexcept { return eta_.back(); }
+
+  /// The half kick that opens a step of length h (positions at a step end).
+  void open(T h) { kick(h / T(2), rate(rj_)); }
+  /// A step of length h ending at time t: drift; then the state at its end,
+  /// synchronized, into `field`; then the half kick h_next / 2 that opens
+  /// the next step (h_next = 0: none, the state stays synchronized).
+  void step(T h, T h_next, std::uint64_t step_number, body_field_storage<T>& field) {
+    drift(h, step_number);
+    const auto r = rate(rj_);
+    kick(h / T(2), r);
+    field_now(field);
+    if (h_next != T(0)) kick(h_next / T(2), r);
   }
-
-  /// Advances by n steps.
-  void step(std::uint64_t n = 1) {
-    while (n > 0) {
-      const std::size_t s = std::size_t(std::min<std::uint64_t>(n, options_.segment_steps));
-      run_segment(s);
-      n -= s;
-    }
+  /// The bodies after a partial step h from the synchronized state now (for
+  /// an observation between step ends), leaving this state as it is.
+  void partial_step_field(T h, body_field_storage<T>& field) const {
+    wh_jacobi_planets c = *this;
+    c.open(h);
+    c.step(h, T(0), 0, field);
   }
-
-  /// Advances by whole steps until time() >= t_end (to within 1e-9 dt).
-  void integrate(T t_end) {
-    detail::require_finite("wisdom_holman::integrate", "t_end", t_end);
-    const T todo = (t_end - time()) / dt_;  // in steps; dt may be negative
-    if (todo <= T(1e-9)) return;
-    step(std::uint64_t(std::ceil(todo - T(1e-9))));
-  }
-
-  /// Removals so far, ordered by time, then id.
-  const std::vector<removal_record<T>>& removals() const noexcept { return removals_; }
-
-  /// Surviving test particles, heliocentric and synchronized, in input order.
-  particle_batch<T> particles_heliocentric() const {
-    const field_storage now = field_at_boundary(!synchronized_);
-    const auto field = now.view(time());
-    particle_batch<T> out;
-    out.reserve(size());
-    std::vector<T> ax, ay, az;
-    const T h = synchronized_ ? T(0) : T(0.5) * dt_;
-    for (const auto& c : chunks_) {
-      accelerations(field, c, ax, ay, az);
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        const vec3<T> vs(c.vx()[i] - h * ax[i], c.vy()[i] - h * ay[i], c.vz()[i] - h * az[i]);
-        out.push_back(c.id(i), c.position(i) - field.position[0], vs - field.velocity[0]);
-      }
-    }
-    return out;
-  }
-
-  /// Planets' heliocentric states, synchronized.
-  std::vector<cartesian_state<T>> planets_heliocentric() const {
-    const auto f = field_at_boundary(!synchronized_);
-    std::vector<cartesian_state<T>> out;
+  /// The bodies now (velocities as they are: call when synchronized).
+  void field_now(body_field_storage<T>& f) const {
+    f.position.resize(gm_.size()), f.velocity.resize(gm_.size());
+    jacobi_to_inertial<T>(gm_, eta_, rj_, f.position);
+    auto vj = vj_;
+    vj[0] = vec3<T>::Zero();  // the barycentre is at rest
+    jacobi_to_inertial<T>(gm_, eta_, vj, f.velocity);
+    f.gm = gm_;
+    f.kepler_gm = eta_.back();
+    f.frame_acceleration = vec3<T>::Zero();
+    f.hill.assign(gm_.size(), T(0));
     for (std::size_t i = 1; i < gm_.size(); ++i)
-      out.push_back({f.position[i] - f.position[0], f.velocity[i] - f.velocity[0]});
-    return out;
+      f.hill[i] = hill_radius(gm_[0], gm_[i], vec3<T>(f.position[i] - f.position[0]),
+                              vec3<T>(f.velocity[i] - f.velocity[0]));
   }
-
-  /// Energy of the massive bodies, in units of G (sum gm v^2/2 - gm gm / r),
-  /// in the barycentric frame, synchronized.
-  T massive_energy() const {
-    const auto f = field_at_boundary(!synchronized_);
-    T e = T(0);
-    for (std::size_t i = 0; i < gm_.size(); ++i) {
-      e += T(0.5) * gm_[i] * f.velocity[i].squaredNorm();
-      for (std::size_t j = i + 1; j < gm_.size(); ++j)
-        e -= gm_[i] * gm_[j] / (f.position[i] - f.position[j]).norm();
-    }
-    return e;
+  /// The system now (synchronized), heliocentric, at time t.
+  nbody_planets<T> system(T t) const {
+    body_field_storage<T> f;
+    field_now(f);
+    std::vector<massive_body<T>> p;
+    for (std::size_t i = 1; i < gm_.size(); ++i)
+      p.push_back({gm_[i], {f.position[i] - f.position[0], f.velocity[i] - f.velocity[0]}});
+    return nbody_planets<T>(gm_[0], std::move(p), t);
   }
-
-  /// Number of particle drifts handed to the universal-variable solver.
-  std::uint64_t universal_drifts() const noexcept { return universal_; }
 
  private:
-  using field_storage = body_field_storage<T>;
-
-  // GM of the test particles' Kepler drift (and of the monopole the kick removes).
-  T drift_gm() const { return eta_.back() * T(options_.particle_gm_factor); }
-
-  // Inertial accelerations of the massive bodies (full N-body gravity).
-  void massive_accelerations(const std::vector<vec3<T>>& r, std::vector<vec3<T>>& a) const {
-    a.assign(r.size(), vec3<T>::Zero());
-    for (std::size_t i = 0; i < r.size(); ++i)
-      for (std::size_t j = i + 1; j < r.size(); ++j) {
+  void drift(T h, std::uint64_t step_number) {
+    for (std::size_t i = 1; i < gm_.size(); ++i)
+      if (!kepler_drift(rj_[i], vj_[i], h, eta_[i]).ok())
+        throw numerical_failure("wisdom_holman: Kepler drift of planet " + std::to_string(i) +
+                                " did not converge at step " + std::to_string(step_number));
+  }
+  void kick(T h, const std::vector<vec3<T>>& r) {
+    for (std::size_t i = 1; i < gm_.size(); ++i) vj_[i] += h * r[i];
+  }
+  // The Jacobi interaction kick per unit time on each planet,
+  // a'_i + eta_i r'_i / r'_i^3 (Rein & Tamayo 2015, eq. 15).
+  std::vector<vec3<T>> rate(const std::vector<vec3<T>>& rj) const {
+    const std::size_t nb = gm_.size();
+    std::vector<vec3<T>> r(nb), a(nb, vec3<T>::Zero()), aj(nb);
+    if (nb < 2) return aj;
+    jacobi_to_inertial<T>(gm_, eta_, rj, r);
+    for (std::size_t i = 0; i < nb; ++i)
+      for (std::size_t j = i + 1; j < nb; ++j) {
         const vec3<T> d = r[j] - r[i];
         const T d2 = d.squaredNorm();
         const vec3<T> f = d / (d2 * std::sqrt(d2));
         a[i] += gm_[j] * f;
         a[j] -= gm_[i] * f;
       }
-  }
-
-  // The Jacobi interaction kick per unit time on each planet,
-  // a'_i + eta_i r'_i / r'_i^3 (Rein & Tamayo 2015, eq. 15), at positions rj.
-  std::vector<vec3<T>> planet_kick_rate(const std::vector<vec3<T>>& rj) const {
-    std::vector<vec3<T>> r(gm_.size()), a, aj(gm_.size());
-    detail::jacobi_to_inertial<T>(gm_, eta_, rj, r);
-    massive_accelerations(r, a);
-    detail::inertial_to_jacobi<T>(gm_, a, aj);
-    for (std::size_t i = 1; i < gm_.size(); ++i) {
+    inertial_to_jacobi<T>(gm_, a, aj);
+    for (std::size_t i = 1; i < nb; ++i) {
       const T r2 = rj[i].squaredNorm();
       aj[i] += (eta_[i] / (r2 * std::sqrt(r2))) * rj[i];
     }
@@ -310,179 +240,520 @@ class wisdom_holman {
     return aj;
   }
 
-  // The massive bodies now, barycentric; if pending_half_kick the Jacobi
-  // velocities carry half a kick beyond the boundary, which is taken off.
-  // Hill radii R_H = a (m / (3 M_star))^(1/3), a the planet's osculating
-  // heliocentric semimajor axis about G (M_star + m) (0 if unbound).
-  field_storage field_at_boundary(bool pending_half_kick) const {
-    field_storage f;
-    f.position.resize(gm_.size());
-    f.velocity.resize(gm_.size());
-    detail::jacobi_to_inertial<T>(gm_, eta_, rj_, f.position);
-    auto vj = vj_;
-    if (pending_half_kick && gm_.size() > 1) {
-      const auto rate = planet_kick_rate(rj_);
-      for (std::size_t i = 1; i < gm_.size(); ++i) vj[i] -= T(0.5) * dt_ * rate[i];
-    }
-    vj[0] = vec3<T>::Zero();  // the barycentre is at rest
-    detail::jacobi_to_inertial<T>(gm_, eta_, vj, f.velocity);
-    f.gm = gm_;
-    f.kepler_gm = drift_gm();
-    f.hill.assign(gm_.size(), T(0));
-    for (std::size_t i = 1; i < gm_.size(); ++i) {
-      const vec3<T> dr = f.position[i] - f.position[0], dv = f.velocity[i] - f.velocity[0];
-      const T inv_a = T(2) / dr.norm() - dv.squaredNorm() / (gm_[0] + gm_[i]);
-      f.hill[i] = inv_a > T(0) ? std::cbrt(gm_[i] / (T(3) * gm_[0])) / inv_a : T(0);
-    }
+  std::vector<T> gm_, eta_;
+  std::vector<vec3<T>> rj_, vj_;
+};
+
+}  // namespace detail
+
+/// The Wisdom-Holman map; see the header comment.
+///
+///   keeler::nbody_planets<> planets(gm_star, {{gm_planet, planet_state}});
+///   keeler::wisdom_holman wh(planets, {.dt = 15000 * keeler::constants::day, .threads = 2},
+///                            keeler::no_force{}, keeler::hill_or_distance(1000.0));
+///   wh.integrate(belt, 0.0, 1e8);   // heliocentric batch, in place
+template <planetary_system System, class Force = no_force, class Removal = no_removal>
+class wisdom_holman {
+ public:
+  using scalar_type = typename System::scalar_type;
+  using system_type = System;
+  using force_type = Force;
+  using removal_type = Removal;
+  using options_type = wisdom_holman_options<scalar_type>;
+  using stats_type = wisdom_holman_stats;
+
+ private:
+  using T = scalar_type;
+  static_assert((detail::check_force_policy<Force, T>(), true));
+  static_assert(!Force::velocity_dependent || midpoint_kick_accepted_v<Force>,
+                "keeler::wisdom_holman: the force policy is velocity-dependent, and the symplectic map "
+                "cannot apply such a force exactly in its kick. Wrap it as keeler::midpoint_kick<F> to "
+                "accept a second-order, non-symplectic midpoint kick (docs/api.md)");
+  static_assert(removal_rule<Removal, T>,
+                "keeler::wisdom_holman: the Removal parameter is not a removal rule: it needs a default "
+                "constructor and flag(const body_field<T>&, const particle_view<T>&, removal_cause*, "
+                "std::int32_t*) const (docs/api.md)");
+  static constexpr bool own_planets = is_nbody_planets_v<System>;
+  static constexpr bool central = has_central_part_v<Force, T>;
+  static constexpr bool velocity_dependent = Force::velocity_dependent;
+
+ public:
+  /// The planetary system, the step and threads, the force policy beyond
+  /// the system's gravity, the removal rules.
+  wisdom_holman(System system, options_type options, Force force = Force{}, Removal removal = Removal{})
+      : system_(std::move(system)), opt_(options), force_(std::move(force)), removal_(std::move(removal)) {
+    constexpr const char* where = "wisdom_holman";
+    detail::require_finite(where, "options.dt", options.dt);
+    detail::require(options.dt > T(0), where, "options.dt", options.dt,
+                    "must be > 0 (yr; the direction is that of t1 - t0)");
+    detail::require(options.threads >= 1, where, "options.threads", options.threads, "must be >= 1");
+    detail::require(options.segment_steps >= 1, where, "options.segment_steps", options.segment_steps,
+                    "must be >= 1");
+  }
+
+  const options_type& options() const noexcept { return opt_; }
+  const Force& force() const noexcept { return force_; }
+  const Removal& removal() const noexcept { return removal_; }
+  /// The planetary system; for nbody_planets, as integrated to the end of
+  /// the last integrate() call (its epoch is that time).
+  const System& system() const noexcept { return system_; }
+  /// Replaces the planetary system (e.g. planets read from a checkpoint).
+  void reset_system(System s) { system_ = std::move(s); }
+
+  /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
+  /// its kind, its step, whether it carries its planets, the masses.
+  std::vector<double> fingerprint() const {
+    std::vector<double> f = {1.0, double(opt_.dt), own_planets ? 1.0 : 0.0};
+    const auto m = detail::system_masses(system_);
+    f.insert(f.end(), m.begin(), m.end());
     return f;
   }
 
-  // accelerations of one chunk's particles in a field (zeroed first).
-  void accelerations(const body_field<T>& field, const particle_batch<T>& c, std::vector<T>& ax,
-                     std::vector<T>& ay, std::vector<T>& az) const {
-    const std::size_t n = c.size();
-    ax.assign(n, T(0)), ay.assign(n, T(0)), az.assign(n, T(0));
-    force_.add_acceleration(field, particle_view<T>{c.x(), c.y(), c.z(), c.vx(), c.vy(), c.vz(), n},
-                            acceleration_view<T>{ax.data(), ay.data(), az.data(), n});
+  /// Removals of every call so far, in the order of each run (time, id).
+  const std::vector<removal_record<T>>& removals() const noexcept { return removals_; }
+
+  /// Advances the heliocentric particles from t0 to t1 in place (removed
+  /// particles leave the batch and are recorded in removals()); calls the
+  /// observer at its times in [t0, t1]. With nbody_planets, t0 must be the
+  /// planets' epoch (the map carries them along; system() has them after).
+  template <class Observer = no_observer>
+    requires observer<std::remove_cvref_t<Observer>, T>
+  wisdom_holman_stats integrate(particle_batch<T>& particles, T t0, T t1, Observer&& obs = Observer{}) {
+    constexpr const char* where = "wisdom_holman::integrate";
+    detail::require_finite(where, "t0", t0);
+    detail::require_finite(where, "t1", t1);
+    if constexpr (own_planets) {
+      const T tol = T(1e-9) * opt_.dt;
+      detail::require(std::abs(t0 - system_.epoch()) <= tol, where, "t0", t0,
+                      "must be the planets' epoch " + detail::format_value(system_.epoch()) +
+                          " (the map integrates its planets along with the particles)");
+    } else {
+      detail::require(system_.covers(t0, t1), where, "t1", t1,
+                      "lies outside the span the planetary system covers from t0 = " + detail::format_value(t0));
+    }
+    check_particles(particles, where);
+    run r(*this, particles, t0, t1);
+    r.go(obs);
+    return r.stats;
   }
 
-  struct chunk_result {
-    std::vector<removal_record<T>> removed;
-    std::uint64_t universal = 0;
-    std::exception_ptr error;
-  };
+ private:
+  using field_storage = body_field_storage<T>;
 
-  // One chunk through the segment: fields[k] at the end of step k (k = 1..s),
-  // fields[0] at the start (used for the first half kick if synchronized).
-  void run_chunk(particle_batch<T>& c, const std::vector<field_storage>& fields, std::size_t s,
-                 bool first_half_kick, std::uint64_t step0, chunk_result& res) const {
-    std::vector<T> ax, ay, az;
+  // One integrate() call.
+  struct run;
+
+  // A chunk of particles in the frame of the run, with its per-particle
+  // drift GM (for central policies) and scratch. Each thread writes its own
+  // chunk every step: aligned to two cache lines, no two chunks share one.
+  struct alignas(128) chunk {
+    particle_batch<T> p;
+    aligned_vector<T> drift_gm;  // only with a central policy
+    aligned_vector<T> ax, ay, az;  // position-dependent accelerations at the step end
+    aligned_vector<T> vx, vy, vz;  // kicked velocities (copies)
+    aligned_vector<T> bx, by, bz, mx, my, mz;  // midpoint kick: velocity-dependent part, midpoint velocities
     std::vector<removal_cause> cause;
     std::vector<std::int32_t> body;
-    const T gm_total = drift_gm();
-    if (first_half_kick) {
-      accelerations(fields[0].view(T(step0) * dt_), c, ax, ay, az);
-      kick(c, T(0.5) * dt_, ax, ay, az);
-    }
-    for (std::size_t k = 1; k <= s; ++k) {
-      const T t = T(step0 + k) * dt_;
-      const auto field = fields[k].view(t);
-      auto rep = kepler_drift(c, dt_, gm_total);
-      res.universal += rep.universal;
-      accelerations(field, c, ax, ay, az);
-      const std::size_t n = c.size();
-      cause.assign(n, removal_cause::none);
-      body.assign(n, -1);
-      for (std::size_t i : rep.failed) cause[i] = removal_cause::solver_failure;
-      removal_.flag(field, particle_view<T>{c.x(), c.y(), c.z(), c.vx(), c.vy(), c.vz(), n},
-                    cause.data(), body.data());
-      const std::size_t nremoved = detail::count_flagged(n, cause.data());
-      for (std::size_t i = 0; nremoved > 0 && i < n; ++i) {
-        if (cause[i] == removal_cause::none) continue;
-        removal_record<T> rec;
-        rec.id = c.id(i);
-        rec.t = t;
-        rec.cause = cause[i];
-        rec.body = body[i];
-        // Synchronized velocity: drifted velocity plus the first half kick.
-        const vec3<T> vs(c.vx()[i] + T(0.5) * dt_ * ax[i], c.vy()[i] + T(0.5) * dt_ * ay[i],
-                         c.vz()[i] + T(0.5) * dt_ * az[i]);
-        rec.heliocentric = {c.position(i) - field.position[0], vs - field.velocity[0]};
-        res.removed.push_back(rec);
-      }
-      kick(c, dt_, ax, ay, az);
-      if (nremoved > 0) c.remove_if([&](std::size_t i) { return cause[i] != removal_cause::none; });
-    }
+    std::vector<removal_record<T>> removed;
+    std::uint64_t universal = 0;
+  };
+
+  void check_particles(const particle_batch<T>& b, const char* where) const {
+    detail::check_particles_for<Force>(b, where);
+    if constexpr (central)
+      for (std::size_t i = 0; i < b.size(); ++i)
+        detail::require(b.beta()[i] < T(1), where, "beta of particle id " + std::to_string(b.id(i)), b.beta()[i],
+                        "must be < 1: the map's drift about G M (1 - beta) needs a bound Kepler problem "
+                        "(Bulirsch-Stoer follows any beta)");
   }
 
-  static void kick(particle_batch<T>& c, T h, const std::vector<T>& ax, const std::vector<T>& ay,
-                   const std::vector<T>& az) {
-    detail::add_scaled(c.size(), c.vx(), ax.data(), h);
-    detail::add_scaled(c.size(), c.vy(), ay.data(), h);
-    detail::add_scaled(c.size(), c.vz(), az.data(), h);
-  }
-
-  void run_segment(std::size_t s) {
-    // 1. The massive bodies, step by step, recording each boundary.
-    std::vector<field_storage> fields(s + 1);
-    const bool first_half = synchronized_;
-    fields[0] = field_at_boundary(!synchronized_);
-    if (synchronized_ && gm_.size() > 1) {
-      const auto rate = planet_kick_rate(rj_);
-      for (std::size_t i = 1; i < gm_.size(); ++i) vj_[i] += T(0.5) * dt_ * rate[i];
-    }
-    synchronized_ = false;
-    for (std::size_t k = 1; k <= s; ++k) {
-      for (std::size_t i = 1; i < gm_.size(); ++i) {
-        const auto res = kepler_drift(rj_[i], vj_[i], dt_, eta_[i]);
-        if (!res.ok())
-          throw numerical_failure("wisdom_holman: Kepler drift of planet " + std::to_string(i) +
-                                  " did not converge at step " + std::to_string(steps_ + k));
-      }
-      // Positions are at t_k and the velocities lack the kick at t_k: the
-      // first half of it synchronizes them (recorded), the second half is the
-      // next step's opening half kick.
-      if (gm_.size() > 1) {
-        const auto rate = planet_kick_rate(rj_);
-        for (std::size_t i = 1; i < gm_.size(); ++i) vj_[i] += T(0.5) * dt_ * rate[i];
-        fields[k] = field_at_boundary(false);
-        for (std::size_t i = 1; i < gm_.size(); ++i) vj_[i] += T(0.5) * dt_ * rate[i];
+  // The field's gravity with the drift's Kepler term taken out, plus the
+  // force policy's terms (both kinds, or one kind), into the chunk's a.
+  template <int Part>  // 0: all terms; 1: gravity and position-only terms; 2: velocity-dependent terms only
+  void accelerations(const body_field<T>& field, const chunk& c, const T* vx, const T* vy, const T* vz,
+                     T* ax, T* ay, T* az) const {
+    const std::size_t n = c.p.size();
+    const particle_view<T> pv{c.p.x(), c.p.y(), c.p.z(), vx, vy, vz, c.p.beta(), n};
+    const acceleration_view<T> av{ax, ay, az, n};
+    if constexpr (Part != 2) {
+      // Barycentric (own planets): every body, central k = the drift GM.
+      // Heliocentric: the planets, central k = drift GM - G M_star (the
+      // star's pull minus what the drift carries), the indirect term.
+      const std::size_t first = own_planets ? 0 : 1;
+      const T kgm = own_planets ? field.kepler_gm : T(0);
+      if constexpr (central) {
+        // drift_gm holds the drift GM (barycentric) or drift GM - G M_star (heliocentric).
+        detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az,
+                                  detail::particle_central<T>{c.drift_gm.data()}, field.frame_acceleration, true);
+      } else if constexpr (own_planets) {
+        detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az,
+                                  detail::shared_central<T>{kgm}, field.frame_acceleration, true);
       } else {
-        fields[k] = field_at_boundary(false);
+        detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az, detail::no_central{},
+                                  field.frame_acceleration, true);
       }
-    }
-    // 2. The test particles, one chunk per thread.
-    std::vector<chunk_result> results(chunks_.size());
-    if (chunks_.size() == 1) {
-      run_chunk(chunks_[0], fields, s, first_half, steps_, results[0]);
     } else {
-      std::vector<std::thread> pool;
-      for (std::size_t c = 1; c < chunks_.size(); ++c)
-        pool.emplace_back([&, c] {
-          try {
-            run_chunk(chunks_[c], fields, s, first_half, steps_, results[c]);
-          } catch (...) {
-            results[c].error = std::current_exception();
-          }
-        });
-      try {
-        run_chunk(chunks_[0], fields, s, first_half, steps_, results[0]);
-      } catch (...) {
-        results[0].error = std::current_exception();
-      }
-      for (auto& th : pool) th.join();
+      std::fill(ax, ax + n, T(0)), std::fill(ay, ay + n, T(0)), std::fill(az, az + n, T(0));
     }
-    steps_ += s;
-    std::vector<removal_record<T>> fresh;
-    for (auto& res : results) {
-      if (res.error) std::rethrow_exception(res.error);
-      universal_ += res.universal;
-      fresh.insert(fresh.end(), res.removed.begin(), res.removed.end());
-    }
-    std::sort(fresh.begin(), fresh.end(), [](const auto& a, const auto& b) {
-      return a.t != b.t ? a.t < b.t : a.id < b.id;
-    });
-    removals_.insert(removals_.end(), fresh.begin(), fresh.end());
+    if constexpr (Part == 0) force_.add_acceleration(field, pv, av);
+    else if constexpr (Part == 1) detail::add_acceleration_part<false>(force_, field, pv, av);
+    else detail::add_acceleration_part<true>(force_, field, pv, av);
   }
 
-  T dt_;
-  Removal removal_;
+  // The kick of length tau from the chunk's velocities at positions r in
+  // `field`: out = v + tau a(r, v), the velocity-dependent terms by the
+  // explicit midpoint rule. With position-only forces a (the chunk's ax..)
+  // is computed once per step end and reused; with velocity-dependent ones
+  // ax holds the position part and the rest is evaluated here.
+  void kick(const body_field<T>& field, chunk& c, T tau, T* ox, T* oy, T* oz) const {
+    const std::size_t n = c.p.size();
+    if constexpr (!velocity_dependent) {
+      detail::add_scaled(n, ox, c.p.vx(), c.ax.data(), tau);
+      detail::add_scaled(n, oy, c.p.vy(), c.ay.data(), tau);
+      detail::add_scaled(n, oz, c.p.vz(), c.az.data(), tau);
+    } else {
+      // a0 = a_pos + a_vel(v); v_mid = v + tau/2 a0; v' = v + tau (a_pos + a_vel(v_mid)).
+      auto &bx = c.bx, &by = c.by, &bz = c.bz, &mx = c.mx, &my = c.my, &mz = c.mz;
+      bx.resize(n), by.resize(n), bz.resize(n), mx.resize(n), my.resize(n), mz.resize(n);
+      accelerations<2>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), bx.data(), by.data(), bz.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        mx[i] = c.p.vx()[i] + T(0.5) * tau * (c.ax[i] + bx[i]);
+        my[i] = c.p.vy()[i] + T(0.5) * tau * (c.ay[i] + by[i]);
+        mz[i] = c.p.vz()[i] + T(0.5) * tau * (c.az[i] + bz[i]);
+      }
+      accelerations<2>(field, c, mx.data(), my.data(), mz.data(), bx.data(), by.data(), bz.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        ox[i] = c.p.vx()[i] + tau * (c.ax[i] + bx[i]);
+        oy[i] = c.p.vy()[i] + tau * (c.ay[i] + by[i]);
+        oz[i] = c.p.vz()[i] + tau * (c.az[i] + bz[i]);
+      }
+    }
+  }
+
+  // The chunk's position-dependent accelerations at a step end (all of a
+  // for position-only forces, the position part otherwise).
+  void step_end_accelerations(const body_field<T>& field, chunk& c) const {
+    const std::size_t n = c.p.size();
+    c.ax.resize(n), c.ay.resize(n), c.az.resize(n);
+    if constexpr (velocity_dependent)
+      accelerations<1>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data());
+    else
+      accelerations<0>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data());
+  }
+
+  // Kicks the chunk's velocities in place by tau.
+  void kick_in_place(const body_field<T>& field, chunk& c, T tau) const {
+    if constexpr (!velocity_dependent) {
+      kick(field, c, tau, c.p.vx(), c.p.vy(), c.p.vz());
+    } else {
+      const std::size_t n = c.p.size();
+      c.vx.resize(n), c.vy.resize(n), c.vz.resize(n);
+      kick(field, c, tau, c.vx.data(), c.vy.data(), c.vz.data());
+      std::copy(c.vx.begin(), c.vx.end(), c.p.vx());
+      std::copy(c.vy.begin(), c.vy.end(), c.p.vy());
+      std::copy(c.vz.begin(), c.vz.end(), c.p.vz());
+    }
+  }
+
+  // The chunk's particles heliocentric with velocities kicked by tau
+  // (synchronized at a step end: tau = h / 2), appended to out.
+  void heliocentric_kicked(const body_field<T>& field, chunk& c, T tau, particle_batch<T>& out) const {
+    const std::size_t n = c.p.size();
+    c.vx.resize(n), c.vy.resize(n), c.vz.resize(n);
+    kick(field, c, tau, c.vx.data(), c.vy.data(), c.vz.data());
+    const vec3<T> rs = field.position[0], vs = field.velocity[0];
+    for (std::size_t i = 0; i < n; ++i)
+      out.push_back(c.p.id(i), vec3<T>(c.p.position(i) - rs), vec3<T>(vec3<T>(c.vx[i], c.vy[i], c.vz[i]) - vs),
+                    c.p.beta()[i]);
+  }
+
+  // The Kepler drift of a chunk by h (each particle about its own GM if the
+  // policy is central).
+  batch_drift_result drift(chunk& c, T h, T kepler_gm) const {
+    if constexpr (central) {
+      const T* g = c.drift_gm.data();
+      const T shift = own_planets ? T(0) : system_.gm_star();  // heliocentric drift_gm holds drift GM - G M_star
+      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [g, shift](std::size_t i) { return g[i] + shift; });
+    } else {
+      return kepler_drift(c.p, h, kepler_gm);
+    }
+  }
+
+  System system_;
+  options_type opt_;
   Force force_;
-  wisdom_holman_options options_;
-  std::vector<T> gm_, eta_;
-  std::vector<vec3<T>> rj_, vj_;
-  std::vector<particle_batch<T>> chunks_;
+  Removal removal_;
   std::vector<removal_record<T>> removals_;
-  std::uint64_t steps_ = 0;
-  std::uint64_t universal_ = 0;
-  bool synchronized_ = true;
 };
 
-/// The paper's removal rules: a planet's Hill sphere, and r_max from the star.
-template <class T = double>
-removal_rules<hill_sphere_rule<T>, beyond_distance_rule<T>> wh_default_removal(T r_max) {
-  return removal_rules<hill_sphere_rule<T>, beyond_distance_rule<T>>{hill_sphere_rule<T>{T(1)},
-                                                                      beyond_distance_rule<T>{r_max}};
-}
+template <planetary_system System, class Force, class Removal>
+struct wisdom_holman<System, Force, Removal>::run {
+  wisdom_holman& wh;
+  particle_batch<T>& out;
+  T t0, t1, dir, h;           // h: the signed full step
+  std::uint64_t full = 0;     // whole steps
+  T last = T(0);              // the signed last step (= h unless partial)
+  std::uint64_t steps = 0;    // all steps
+  std::vector<chunk> chunks;
+  wisdom_holman_stats stats;
+  // Own planets (nbody_planets) or the ephemeris' fields.
+  std::vector<detail::wh_jacobi_planets<T>> planets;  // 0 or 1 element
+  T kepler_gm = T(0);
+  // An observation: at step end k, or by a partial step from step end k.
+  struct observation {
+    T t;
+    std::uint64_t k;
+    T partial;  // 0: at the step end
+  };
+
+  run(wisdom_holman& w, particle_batch<T>& b, T a, T z) : wh(w), out(b), t0(a), t1(z) {
+    dir = t1 >= t0 ? T(1) : T(-1);
+    h = dir * wh.opt_.dt;
+    const T span = std::abs(t1 - t0), dt = wh.opt_.dt;
+    full = std::uint64_t(std::floor(span / dt));
+    T rem = span - T(full) * dt;
+    if (rem <= T(1e-9) * dt) rem = T(0);  // t1 on the grid (to within 1e-9 of a step)
+    else if (dt - rem <= T(1e-9) * dt) ++full, rem = T(0);
+    steps = full + (rem > T(0) ? 1 : 0);
+    last = rem > T(0) ? dir * rem : h;
+  }
+
+  T step_length(std::uint64_t k) const { return k == steps ? last : h; }  // k = 1..steps
+  T time_at(std::uint64_t k) const { return k == steps ? t1 : t0 + T(k) * h; }
+
+  void field_at_step(std::uint64_t k, field_storage& f) const {
+    if constexpr (own_planets) {
+      (void)k, (void)f;
+    } else {
+      wh.system_.field_at(time_at(k), f);
+      f.kepler_gm = wh.system_.gm_star();
+    }
+  }
+
+  void go(auto& obs) {
+    // The frame: barycentric for own planets (star's barycentric state), heliocentric otherwise.
+    field_storage start;
+    if constexpr (own_planets) {
+      planets.emplace_back(wh.system_);
+      planets[0].field_now(start);
+      kepler_gm = planets[0].total_gm();
+    } else {
+      wh.system_.field_at(t0, start);
+      start.kepler_gm = wh.system_.gm_star();
+      kepler_gm = wh.system_.gm_star();
+    }
+    const vec3<T> rs0 = start.position[0], vs0 = start.velocity[0];
+    const std::size_t n = out.size();
+    const std::size_t nchunks = std::max<std::size_t>(1, std::min<std::size_t>(wh.opt_.threads, n));
+    chunks.resize(nchunks);
+    for (std::size_t c = 0; c < nchunks; ++c) {
+      const std::size_t lo = n * c / nchunks, hi = n * (c + 1) / nchunks;
+      auto& ch = chunks[c];
+      ch.p = out.slice(lo, hi);
+      shift(ch.p, rs0, vs0);
+      if constexpr (central) {
+        // Each particle's drift GM: kepler_gm - phi G M_star; stored for the
+        // heliocentric frame as (drift GM - G M_star), the kick's central k.
+        aligned_vector<T> phi(ch.p.size(), T(0));
+        wh.force_.add_central_fraction(particle_view<T>::of(ch.p), phi.data());
+        ch.drift_gm.resize(ch.p.size());
+        const T gs = wh.system_.gm_star();
+        for (std::size_t i = 0; i < ch.p.size(); ++i)
+          ch.drift_gm[i] = own_planets ? kepler_gm - phi[i] * gs : -phi[i] * gs;
+      }
+    }
+    std::vector<observation> want;
+    for (const T t : detail::observation_times(obs, t0, t1)) {
+      const T x = std::abs(t - t0) / wh.opt_.dt;
+      std::uint64_t k = std::min<std::uint64_t>(std::uint64_t(std::floor(x)), steps);
+      if (k < steps && std::abs(time_at(k + 1) - t) <= T(1e-9) * wh.opt_.dt) ++k;
+      const T rest = t - time_at(k);
+      want.push_back({t, k, std::abs(rest) <= T(1e-9) * wh.opt_.dt ? T(0) : rest});
+    }
+    std::size_t next_obs = 0;
+    auto observe_ready = [&](std::uint64_t k_done, std::vector<std::vector<particle_batch<T>>>& snaps,
+                             std::size_t first) {
+      for (std::size_t o = first; o < next_obs; ++o) {
+        particle_batch<T> all;
+        for (auto& part : snaps[o - first])
+          for (std::size_t i = 0; i < part.size(); ++i) all.push_back(part, i);
+        obs(want[o].t, static_cast<const particle_batch<T>&>(all));
+      }
+      (void)k_done;
+    };
+    if (steps == 0) {  // t1 = t0: the particles as they are
+      for (; next_obs < want.size(); ++next_obs) obs(want[next_obs].t, static_cast<const particle_batch<T>&>(out));
+      return;
+    }
+    // The opening half kick.
+    const T h1 = step_length(1);
+    if constexpr (own_planets) planets[0].open(h1);
+    {
+      const auto f0 = start.view(t0);
+      std::vector<std::vector<particle_batch<T>>> snaps;
+      const std::size_t first = next_obs;
+      std::vector<const observation*> at0;
+      while (next_obs < want.size() && want[next_obs].k == 0) at0.push_back(&want[next_obs++]);
+      snaps.resize(at0.size(), std::vector<particle_batch<T>>(chunks.size()));
+      std::vector<field_storage> ghost(at0.size());
+      for (std::size_t o = 0; o < at0.size(); ++o)
+        if (at0[o]->partial != T(0)) ghost_field(start, 0, at0[o]->partial, ghost[o]);
+      detail::run_parallel(chunks.size(), [&](std::size_t c) {
+        auto& ch = chunks[c];
+        wh.step_end_accelerations(f0, ch);
+        for (std::size_t o = 0; o < at0.size(); ++o) observe_chunk(f0, ch, T(0), *at0[o], ghost[o], snaps[o][c]);
+        wh.kick_in_place(f0, ch, h1 / T(2));
+      });
+      observe_ready(0, snaps, first);
+    }
+    // Segments: the planets first, then the chunks.
+    for (std::uint64_t k0 = 0; k0 < steps;) {
+      const std::uint64_t k1 = std::min<std::uint64_t>(steps, k0 + wh.opt_.segment_steps);
+      std::vector<field_storage> fields(k1 - k0);  // fields[i]: the step end k0 + 1 + i
+      for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
+        auto& f = fields[k - k0 - 1];
+        if constexpr (own_planets) planets[0].step(step_length(k), k < steps ? step_length(k + 1) : T(0), k, f);
+        else field_at_step(k, f);
+      }
+      const std::size_t first = next_obs;
+      std::vector<const observation*> seg_obs;
+      while (next_obs < want.size() && want[next_obs].k <= k1) seg_obs.push_back(&want[next_obs++]);
+      std::vector<field_storage> ghost(seg_obs.size());
+      for (std::size_t o = 0; o < seg_obs.size(); ++o)
+        if (seg_obs[o]->partial != T(0)) ghost_field(fields[seg_obs[o]->k - k0 - 1], seg_obs[o]->k, seg_obs[o]->partial, ghost[o]);
+      std::vector<std::vector<particle_batch<T>>> snaps(seg_obs.size(), std::vector<particle_batch<T>>(chunks.size()));
+      detail::run_parallel(chunks.size(), [&](std::size_t c) {
+        run_chunk(chunks[c], fields, k0, k1, seg_obs, ghost, snaps, c);
+      });
+      observe_ready(k1, snaps, first);
+      k0 = k1;
+    }
+    // Back to the caller's batch, heliocentric, in input order.
+    field_storage end;
+    if constexpr (own_planets) planets[0].field_now(end);
+    else end.position = {vec3<T>::Zero()}, end.velocity = {vec3<T>::Zero()};
+    particle_batch<T> result;
+    result.reserve(n);
+    std::vector<removal_record<T>> fresh;
+    for (auto& ch : chunks) {
+      shift(ch.p, vec3<T>(-end.position[0]), vec3<T>(-end.velocity[0]));
+      result.append(ch.p);
+      stats.universal_drifts += ch.universal;
+      fresh.insert(fresh.end(), ch.removed.begin(), ch.removed.end());
+    }
+    out = std::move(result);
+    detail::sort_removals(fresh, dir);
+    wh.removals_.insert(wh.removals_.end(), fresh.begin(), fresh.end());
+    stats.steps = steps;
+    if constexpr (own_planets) wh.system_ = planets[0].system(t1);
+  }
+
+  static constexpr const char* where_ = "wisdom_holman::integrate";
+
+  // Moves a batch by (dr, dv): frame changes.
+  static void shift(particle_batch<T>& b, const vec3<T>& dr, const vec3<T>& dv) {
+    T* q[6] = {b.x(), b.y(), b.z(), b.vx(), b.vy(), b.vz()};
+    const T d[6] = {dr.x(), dr.y(), dr.z(), dv.x(), dv.y(), dv.z()};
+    for (int k = 0; k < 6; ++k)
+      for (std::size_t i = 0; i < b.size(); ++i) q[k][i] += d[k];
+  }
+
+  // The bodies at the observation time `partial` after step end k (whose field is f).
+  void ghost_field(const field_storage& f, std::uint64_t k, T partial, field_storage& g) const {
+    if constexpr (own_planets) {
+      (void)f, (void)k;
+      // The planets are at step end k now only while the segment's pass is
+      // at k; the pass is over, so take them from the recorded field.
+      detail::wh_jacobi_planets<T> p(nbody_at(f, k));
+      p.partial_step_field(partial, g);
+    } else {
+      (void)f;
+      wh.system_.field_at(time_at(k) + partial, g);
+      g.kepler_gm = wh.system_.gm_star();
+    }
+  }
+  // The star and planets of a (barycentric, synchronized) field as nbody_planets.
+  nbody_planets<T> nbody_at(const field_storage& f, std::uint64_t k) const {
+    std::vector<massive_body<T>> p;
+    for (std::size_t i = 1; i < f.gm.size(); ++i)
+      p.push_back({f.gm[i], {f.position[i] - f.position[0], f.velocity[i] - f.velocity[0]}});
+    return nbody_planets<T>(f.gm[0], std::move(p), time_at(k));
+  }
+
+  // The chunk at observation o: at its step end (velocities kicked by the
+  // half step h_k / 2 from the drifted state), or by a partial step from there.
+  void observe_chunk(const body_field<T>& f, chunk& ch, T half, const observation& o,
+                     const field_storage& ghost, particle_batch<T>& snap) const {
+    if (o.partial == T(0)) {
+      wh.heliocentric_kicked(f, ch, half, snap);
+      return;
+    }
+    chunk g;  // a copy: synchronized, then kick - drift - kick by the partial step
+    g.p = ch.p;
+    g.drift_gm = ch.drift_gm;
+    g.ax = ch.ax, g.ay = ch.ay, g.az = ch.az;
+    if (half != T(0)) wh.kick_in_place(f, g, half);
+    wh.kick_in_place(f, g, o.partial / T(2));
+    auto rep = wh.drift(g, o.partial, kepler_gm);
+    (void)rep;  // a failed drift leaves that particle where it was; the run removes it
+    const auto gf = ghost.view(o.t);
+    wh.step_end_accelerations(gf, g);
+    wh.heliocentric_kicked(gf, g, o.partial / T(2), snap);
+  }
+
+  void run_chunk(chunk& c, const std::vector<field_storage>& fields, std::uint64_t k0, std::uint64_t k1,
+                 const std::vector<const observation*>& seg_obs, const std::vector<field_storage>& ghost,
+                 std::vector<std::vector<particle_batch<T>>>& snaps, std::size_t ci) const {
+    std::size_t o = 0;
+    std::uint64_t universal = 0;  // counted here, stored once: see chunk
+    for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
+      const T hk = step_length(k), t = time_at(k);
+      const auto field = fields[k - k0 - 1].view(t);
+      auto rep = wh.drift(c, hk, kepler_gm);
+      universal += rep.universal;
+      wh.step_end_accelerations(field, c);
+      const std::size_t n = c.p.size();
+      c.cause.assign(n, removal_cause::none);
+      c.body.assign(n, -1);
+      for (std::size_t i : rep.failed) c.cause[i] = removal_cause::solver_failure;
+      wh.removal_.flag(field, particle_view<T>::of(c.p), c.cause.data(), c.body.data());
+      const std::size_t nremoved = detail::count_flagged(n, c.cause.data());
+      for (; o < seg_obs.size() && seg_obs[o]->k == k; ++o) observe_chunk(field, c, hk / T(2), *seg_obs[o], ghost[o], snaps[o][ci]);
+      if (nremoved > 0) {
+        // The removed particles only, heliocentric, velocities synchronized.
+        chunk gone;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (c.cause[i] == removal_cause::none) continue;
+          gone.p.push_back(c.p, i);
+          gone.ax.push_back(c.ax[i]), gone.ay.push_back(c.ay[i]), gone.az.push_back(c.az[i]);
+          if constexpr (central) gone.drift_gm.push_back(c.drift_gm[i]);
+        }
+        particle_batch<T> synced;
+        wh.heliocentric_kicked(field, gone, hk / T(2), synced);
+        for (std::size_t i = 0, g = 0; i < n; ++i) {
+          if (c.cause[i] == removal_cause::none) continue;
+          removal_record<T> rec;
+          rec.id = c.p.id(i), rec.t = t, rec.cause = c.cause[i], rec.body = c.body[i];
+          rec.heliocentric = synced.state(g++);
+          rec.beta = c.p.beta()[i];
+          c.removed.push_back(rec);
+        }
+      }
+      // The merged kick: the closing half of this step and the opening half of the next.
+      wh.kick_in_place(field, c, k < steps ? (hk + step_length(k + 1)) / T(2) : hk / T(2));
+      if (nremoved > 0) {
+        const auto& cause = c.cause;
+        if constexpr (central) {
+          std::size_t w = 0;
+          for (std::size_t i = 0; i < n; ++i)
+            if (cause[i] == removal_cause::none) c.drift_gm[w++] = c.drift_gm[i];
+          c.drift_gm.resize(w);
+        }
+        c.p.remove_if([&](std::size_t i) { return cause[i] != removal_cause::none; });
+      }
+    }
+    c.universal += universal;
+  }
+};
 
 KEELER_NAMESPACE_END

@@ -38,33 +38,33 @@ struct checkpoint {
   }
 };
 
-/// A batch as rows (id, x, y, z, vx, vy, vz) of doubles (ids up to 2^53
-/// exact), the layout of keeler's particle files and checkpoints.
+/// A batch as rows (id, x, y, z, vx, vy, vz, beta) of doubles (ids up to
+/// 2^53 exact), the layout of keeler's particle files and checkpoints.
 template <class T>
 npy_array<double> batch_rows(const particle_batch<T>& b) {
   npy_array<double> a;
-  a.shape = {b.size(), 7};
-  a.data.resize(b.size() * 7);
+  a.shape = {b.size(), 8};
+  a.data.resize(b.size() * 8);
   for (std::size_t i = 0; i < b.size(); ++i) {
-    const double r[7] = {double(b.id(i)), double(b.x()[i]),  double(b.y()[i]), double(b.z()[i]),
-                         double(b.vx()[i]), double(b.vy()[i]), double(b.vz()[i])};
-    for (std::size_t q = 0; q < 7; ++q) a.data[i * 7 + q] = r[q];
+    const double r[8] = {double(b.id(i)),  double(b.x()[i]),  double(b.y()[i]),  double(b.z()[i]),
+                         double(b.vx()[i]), double(b.vy()[i]), double(b.vz()[i]), double(b.beta()[i])};
+    for (std::size_t q = 0; q < 8; ++q) a.data[i * 8 + q] = r[q];
   }
   return a;
 }
 
-/// The batch from rows (id, x, y, z, vx, vy, vz); file_error if the shape is
-/// not (n, 7).
+/// The batch from rows (id, x, y, z, vx, vy, vz, beta); file_error if the
+/// shape is not (n, 8).
 template <class T = double>
 particle_batch<T> batch_from_rows(const npy_array<double>& a) {
-  if (a.shape.size() != 2 || a.shape[1] != 7)
-    throw file_error("particle rows: expected shape (n, 7) of (id, x, y, z, vx, vy, vz)");
+  if (a.shape.size() != 2 || a.shape[1] != 8)
+    throw file_error("particle rows: expected shape (n, 8) of (id, x, y, z, vx, vy, vz, beta)");
   particle_batch<T> b;
   b.reserve(a.shape[0]);
   for (std::size_t i = 0; i < a.shape[0]; ++i) {
-    const double* r = &a.data[i * 7];
+    const double* r = &a.data[i * 8];
     b.push_back(typename particle_batch<T>::id_type(r[0]),
-                cartesian_state<T>{{T(r[1]), T(r[2]), T(r[3])}, {T(r[4]), T(r[5]), T(r[6])}});
+                cartesian_state<T>{{T(r[1]), T(r[2]), T(r[3])}, {T(r[4]), T(r[5]), T(r[6])}}, T(r[7]));
   }
   return b;
 }

@@ -1,0 +1,203 @@
+// keeler/integrate/bulirsch_stoer_parts.hpp — the parts of the adaptive
+// Gragg-Bulirsch-Stoer method, each over W vector lanes (W independent
+// ODEs side by side, one per test particle): the modified midpoint, the
+// extrapolation tableau, the error norm and the step/order controller.
+//
+// References: Bulirsch & Stoer (1966); Deuflhard (1983, 1985), order and
+// step-size control; Hairer, Norsett & Wanner (1993), Solving ODEs I,
+// sec. II.9 (ODEX), whose controller this follows.
+//
+//  - modified_midpoint: Gragg's rule over a step H with n (even) substeps,
+//      z_0 = y, z_1 = y + h f(y), z_{m+1} = z_{m-1} + 2 h f(z_m), h = H/n,
+//    whose error expands in even powers of h (Gragg 1965);
+//  - extrapolate: the Aitken-Neville tableau in h^2 for Deuflhard's sequence
+//    n_j = 2, 4, 6, ...: T_{j,m} = T_{j,m-1} + (T_{j,m-1} - T_{j-1,m-1}) / ((n_j/n_{j-m})^2 - 1);
+//  - error_norm: max over the six components of |T_jj - T_j,j-1| / scale,
+//    scale = eps_abs + eps_rel |r| for positions and eps_abs + eps_rel |v| for
+//    velocities, |r| and |v| the larger of the step's start and end (one
+//    scale per vector: a component that passes through zero does not demand
+//    absolute accuracy of itself);
+//  - step_controller (HNW II.9, eqs. 9.25-9.30): column j proposes
+//    H_j = H 0.94 (0.65 / err_j)^(1/(2j+1)) within [H/50, 4 H] and costs the
+//    work A_j per H_j; a step is accepted at column j >= k - 1 once
+//    err_j <= 1, rejected at column min(k + 1, last); the next column is the
+//    one of least work per unit time, and a step after an accepted column j
+//    that goes up an order is stretched by A_{j+1} / A_j.
+#pragma once
+
+#include <keeler/core/config.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+KEELER_NAMESPACE_BEGIN
+namespace bs_parts {
+
+/// Six components (x, y, z, vx, vy, vz) of W lanes.
+template <class T, std::size_t W>
+struct lane6 {
+  alignas(64) T c[6][W];
+  T* data() noexcept { return &c[0][0]; }
+  const T* data() const noexcept { return &c[0][0]; }
+};
+
+/// The most extrapolation columns (order up to 2 max_columns).
+inline constexpr int max_columns = 12;
+
+/// Deuflhard's step sequence n_j = 2 (j + 1), the work A_j of columns 0..j
+/// in right-hand sides (the first derivative shared: n_0, then n_j - 1 per
+/// column), and the tableau's weights 1 / ((n_j / n_{j-m})^2 - 1).
+template <class T>
+struct sequence {
+  std::array<int, max_columns + 1> n{};
+  std::array<T, max_columns + 1> work{};
+  std::array<std::array<T, max_columns + 1>, max_columns + 1> weight{};
+  sequence() {
+    for (int j = 0; j <= max_columns; ++j) n[std::size_t(j)] = 2 * (j + 1);
+    work[0] = T(n[0]);
+    for (int j = 1; j <= max_columns; ++j) work[std::size_t(j)] = work[std::size_t(j - 1)] + T(n[std::size_t(j)] - 1);
+    for (int j = 1; j <= max_columns; ++j)
+      for (int m = 1; m <= j; ++m) {
+        const T r = T(n[std::size_t(j)]) / T(n[std::size_t(j - m)]);
+        weight[std::size_t(j)][std::size_t(m)] = T(1) / (r * r - T(1));
+      }
+  }
+};
+
+/// out = a + s * b over 6 x W values, s per lane.
+template <std::size_t W, class T>
+void lane_axpy(T* __restrict out, const T* __restrict a, const T* __restrict s, const T* __restrict b) {
+  for (std::size_t q = 0; q < 6; ++q)
+    for (std::size_t l = 0; l < W; ++l) out[q * W + l] = a[q * W + l] + s[l] * b[q * W + l];
+}
+
+/// a += s * b, in place.
+template <std::size_t W, class T>
+void lane_axpy(T* __restrict a, const T* __restrict s, const T* __restrict b) {
+  for (std::size_t q = 0; q < 6; ++q)
+    for (std::size_t l = 0; l < W; ++l) a[q * W + l] += s[l] * b[q * W + l];
+}
+
+/// Gragg's modified midpoint over the lanes' steps H[l] with n substeps from
+/// (t, y) with y' = f0 at the start; rhs(times, state, derivative) is called
+/// n - 1 times. Returns a pointer to the end state (one of za, zb); f is
+/// scratch for the derivatives.
+template <std::size_t W, class T, class Rhs>
+const lane6<T, W>* modified_midpoint(const T* t, const T* H, int n, const lane6<T, W>& y,
+                                     const lane6<T, W>& f0, Rhs&& rhs, lane6<T, W>& za, lane6<T, W>& zb,
+                                     lane6<T, W>& f) {
+  alignas(64) T h[W], h2[W], tm[W];
+  for (std::size_t l = 0; l < W; ++l) h[l] = H[l] / T(n), h2[l] = T(2) * h[l];
+  lane6<T, W>* pa = &za;
+  lane6<T, W>* pb = &zb;
+  za = y;
+  lane_axpy<W>(zb.data(), y.data(), h, f0.data());
+  for (int m = 1; m < n; ++m) {
+    for (std::size_t l = 0; l < W; ++l) tm[l] = t[l] + T(m) * h[l];
+    rhs(tm, *pb, f);
+    lane_axpy<W>(pa->data(), h2, f.data());
+    std::swap(pa, pb);
+  }
+  return pb;
+}
+
+/// Column j of the tableau: cur[0] must hold T_{j,0}; fills cur[1..j] from
+/// the previous column prev[0..j-1].
+template <std::size_t W, class T, std::size_t Rows>
+void extrapolate(int j, const sequence<T>& seq, std::array<lane6<T, W>, Rows>& cur,
+                 const std::array<lane6<T, W>, Rows>& prev) {
+  for (int m = 1; m <= j; ++m) {
+    T* __restrict out = cur[std::size_t(m)].data();
+    const T* __restrict c = cur[std::size_t(m - 1)].data();
+    const T* __restrict p = prev[std::size_t(m - 1)].data();
+    const T w = seq.weight[std::size_t(j)][std::size_t(m)];
+    for (std::size_t i = 0; i < 6 * W; ++i) out[i] = c[i] + (c[i] - p[i]) * w;
+  }
+}
+
+/// The error norm of the tableau's last two entries hi, lo against the
+/// step's start y0 (see the header), per lane.
+template <std::size_t W, class T>
+void error_norm(T eps_rel, T eps_abs, const T* __restrict y0, const T* __restrict hi,
+                const T* __restrict lo, T* __restrict err) {
+  for (std::size_t l = 0; l < W; ++l) {
+    T n[4];
+    for (std::size_t v = 0; v < 2; ++v) {
+      const T* a = y0 + 3 * v * W;
+      const T* b = hi + 3 * v * W;
+      n[2 * v] = a[l] * a[l] + a[W + l] * a[W + l] + a[2 * W + l] * a[2 * W + l];
+      n[2 * v + 1] = b[l] * b[l] + b[W + l] * b[W + l] + b[2 * W + l] * b[2 * W + l];
+    }
+    const T sr = eps_abs + eps_rel * std::sqrt(std::max(n[0], n[1]));
+    const T sv = eps_abs + eps_rel * std::sqrt(std::max(n[2], n[3]));
+    T e = T(0);
+    for (std::size_t q = 0; q < 3; ++q) e = std::max(e, std::abs(hi[q * W + l] - lo[q * W + l]));
+    T ev = T(0);
+    for (std::size_t q = 3; q < 6; ++q) ev = std::max(ev, std::abs(hi[q * W + l] - lo[q * W + l]));
+    err[l] = std::max(e / sr, ev / sv);
+  }
+}
+
+/// What a lane decided at a column.
+enum class decision : std::uint8_t { pending, accepted, rejected };
+
+/// One lane's controller state: its target column k, and each column's
+/// proposed step and work per unit time in the current step.
+template <class T>
+struct control {
+  int k = 3;
+  int accepted_column = -1;
+  decision d = decision::pending;
+  std::array<T, max_columns + 1> hnew{}, wnew{};
+};
+
+/// The step and order controller (see the header); last = max columns - 1.
+template <class T>
+struct step_controller {
+  int last = 7;
+
+  /// The first target column for a fresh lane.
+  int first_column() const { return std::max(3, std::min(4, last)); }
+
+  /// Column j's error err for a step of H: its proposal (if the order
+  /// choice will look at it), then accept, reject or go on.
+  void observe(control<T>& c, int j, T err, T H) const {
+    if (j >= c.k - 2) {
+      T fac = (err > T(0) && std::isfinite(err)) ? T(0.94) * std::pow(T(0.65) / err, T(1) / T(2 * j + 1)) : T(4);
+      if (!std::isfinite(err)) fac = T(0.02);
+      fac = std::clamp(fac, T(0.02), T(4));
+      c.hnew[std::size_t(j)] = H * fac;
+      c.wnew[std::size_t(j)] = work_of(j) / std::abs(c.hnew[std::size_t(j)]);
+    }
+    if (j >= c.k - 1 && err <= T(1)) {
+      c.d = decision::accepted, c.accepted_column = j;
+    } else if (j >= std::min(c.k + 1, last)) {
+      c.d = decision::rejected;
+      if (!std::isfinite(err)) c.hnew[std::size_t(std::min(c.k, j))] = H * T(0.1);
+    }
+  }
+  /// The step to retry with after a rejection.
+  T retry_step(const control<T>& c) const { return c.hnew[std::size_t(std::min(c.k, std::min(c.k + 1, last)))]; }
+  /// After an accepted step: the next step, and the next target column
+  /// (never below 3: columns below 2, order 6, misjudge their error).
+  T next_step(control<T>& c) const {
+    const int ja = c.accepted_column;
+    int knew = ja;
+    if (ja >= 2 && c.wnew[std::size_t(ja - 1)] < T(0.8) * c.wnew[std::size_t(ja)]) knew = ja - 1;
+    else if (ja + 1 <= last && ja >= 1 && c.wnew[std::size_t(ja)] < T(0.9) * c.wnew[std::size_t(ja - 1)])
+      knew = ja + 1;
+    const T H = knew > ja ? c.hnew[std::size_t(ja)] * work_of(ja + 1) / work_of(ja)
+                          : c.hnew[std::size_t(std::min(knew, ja))];
+    c.k = std::max(knew, 3);
+    return H;
+  }
+
+  T work_of(int j) const { return seq.work[std::size_t(j)]; }
+  sequence<T> seq;
+};
+
+}  // namespace bs_parts
+KEELER_NAMESPACE_END
