@@ -196,7 +196,7 @@ struct step_controller {
   }
 
   T work_of(int j) const { return seq.work[std::size_t(j)]; }
-  sequence<T> seq;
+  sequence<T> seq{};
 };
 
 }  // namespace bs_parts
