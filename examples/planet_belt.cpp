@@ -26,13 +26,13 @@ int main(int argc, char** argv) {
   const double a_pl = 109.0, e_pl = 0.123;
   const auto planet = keeler::state_from_elements(keeler::orbital_elements<>{a_pl, e_pl, 0, 0, 0, 0}, gm + gm_pl);
   std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> u(0, 1);
+  auto u = [&rng] { return keeler::uniform(rng, 0.0, 1.0); };  // the same draws for every compiler
   keeler::particle_batch<> belt;
   for (int k = 0; k < 2000; ++k) {
-    const double a = 120 + 20 * u(rng), Omega = 2 * std::numbers::pi * u(rng);
+    const double a = 120 + 20 * u(), Omega = 2 * std::numbers::pi * u();
+    const double M = 2 * std::numbers::pi * u(), inc = 0.025 * u();  // sequenced
     const auto el = keeler::orbital_elements<>::from_mean_anomaly(
-        a, keeler::forced_eccentricity(a_pl, e_pl, a), 0.025 * u(rng), Omega, 2 * std::numbers::pi - Omega,
-        2 * std::numbers::pi * u(rng));
+        a, keeler::forced_eccentricity(a_pl, e_pl, a), inc, Omega, 2 * std::numbers::pi - Omega, M);
     belt.push_back(k, keeler::state_from_elements(el, gm));
   }
   keeler::wisdom_holman wh(keeler::nbody_planets<>(gm, {{gm_pl, planet}}),

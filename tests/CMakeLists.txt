@@ -9,6 +9,7 @@ add_executable(keeler_tests
   core/constants.test.cpp
   core/vector.test.cpp
   core/particle_batch.test.cpp
+  core/random.test.cpp
   core/anomaly.test.cpp
   core/elements.test.cpp
   core/kepler_drift.test.cpp

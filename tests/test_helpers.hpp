@@ -2,6 +2,7 @@
 // epsilon of the scalar type under test, and relative errors of vectors.
 #pragma once
 
+#include <keeler/core/random.hpp>
 #include <keeler/core/vector.hpp>
 
 #include <algorithm>
@@ -13,6 +14,17 @@
 #include <string>
 
 namespace keeler_test {
+
+/// std::uniform_real_distribution's interface over keeler::uniform: the same
+/// draws for every compiler and standard library (docs/conventions.md).
+struct uniform_real {
+  double a, b;
+  uniform_real(double lo, double hi) : a(lo), b(hi) {}
+  template <class URBG>
+  double operator()(URBG& g) const {
+    return keeler::uniform(g, a, b);
+  }
+};
 
 /// Machine epsilon of T.
 template <class T>

@@ -120,16 +120,16 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
                                               std::vector<double>* inclinations = nullptr) {
   constexpr double two_pi = 2 * std::numbers::pi;
   std::mt19937_64 rng(s.seed);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto u01 = [&rng] { return keeler::uniform(rng, 0.0, 1.0); };  // the same draws for every compiler
   keeler::particle_batch<> b;
   b.reserve(s.particles);
   if (inclinations) inclinations->assign(s.particles, 0.0);
   const double ep = e_pl(m, s);
   for (std::size_t k = 0; k < s.particles; ++k) {
-    const double a = m.a_min + (s.a_max - m.a_min) * u01(rng);
-    const double inc = s.i_max * u01(rng);
-    const double Omega = two_pi * u01(rng);
-    const double M = two_pi * u01(rng);
+    const double a = m.a_min + (s.a_max - m.a_min) * u01();
+    const double inc = s.i_max * u01();
+    const double Omega = two_pi * u01();
+    const double M = two_pi * u01();
     const double e = keeler::forced_eccentricity(m.a_pl, ep, a);
     const double omega = Omega > 0 ? two_pi - Omega : 0.0;  // varpi = Omega + omega = 0 (mod 2 pi)
     const auto el = keeler::orbital_elements<>::from_mean_anomaly(a, e, inc, Omega, omega, M);

@@ -8,6 +8,7 @@
 #include <keeler/core/error.hpp>
 #include <keeler/core/kepler_drift.hpp>
 #include <keeler/core/particle_batch.hpp>
+#include <keeler/core/random.hpp>
 #include <keeler/core/vector.hpp>
 #include <keeler/disk/eccentric_grid.hpp>
 #include <keeler/disk/grains.hpp>

@@ -22,7 +22,7 @@ TEMPLATE_TEST_CASE("Kepler's equation is solved to round-off for 0 <= e <= 0.999
                    "[anomaly]", double, long double) {
   using T = TestType;
   std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> ue(0.0, 0.9999), um(-20.0, 20.0);
+  keeler_test::uniform_real ue(0.0, 0.9999), um(-20.0, 20.0);
   double worst = 0;
   for (int k = 0; k < 20000; ++k) {
     const T e = k == 0 ? T(0.9999) : T(ue(rng)), M = T(um(rng));
@@ -55,7 +55,7 @@ TEMPLATE_TEST_CASE("true <-> eccentric <-> mean anomaly round trips", "[anomaly]
                    long double) {
   using T = TestType;
   std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> ue(0.0, 0.99), uf(-3.14, 3.14);
+  keeler_test::uniform_real ue(0.0, 0.99), uf(-3.14, 3.14);
   for (int k = 0; k < 5000; ++k) {
     const T e = T(ue(rng)), f = T(uf(rng));
     const T E = keeler::eccentric_from_true(f, e);
@@ -80,7 +80,7 @@ TEMPLATE_TEST_CASE("hyperbolic Kepler equation for 1 < e <= 100 and large M", "[
                    long double) {
   using T = TestType;
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> ule(-9.0, 2.0), ulm(-6.0, 5.0);
+  keeler_test::uniform_real ule(-9.0, 2.0), ulm(-6.0, 5.0);
   double worst = 0;
   for (int k = 0; k < 20000; ++k) {
     const T e = T(1 + std::pow(10.0, ule(rng)));  // 1 + 1e-9 .. 101

@@ -22,7 +22,7 @@ constexpr double pi = std::numbers::pi;
 // inc = 0 / pi in a share of the draws.
 template <class T>
 orbital_elements<T> random_orbit(std::mt19937_64& rng, bool hyperbolic) {
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  keeler_test::uniform_real u01(0.0, 1.0);
   orbital_elements<T> el;
   const double pick = u01(rng);
   if (hyperbolic) {

@@ -51,7 +51,7 @@ keeler::particle_batch<> anchors_batch(std::size_t n, unsigned seed) {
 
 TEST_CASE("polynomial sincos against the C library", "[kepler_drift][sincos]") {
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> wide(-1e5, 1e5), narrow(-pi / 4, pi / 4);
+  keeler_test::uniform_real wide(-1e5, 1e5), narrow(-pi / 4, pi / 4);
   double worst_abs = 0, worst_rel = 0;
   for (int k = 0; k < 200000; ++k) {
     const double x = wide(rng);
@@ -71,7 +71,7 @@ TEST_CASE("polynomial sincos against the C library", "[kepler_drift][sincos]") {
 
 TEST_CASE("drift matches analytic mean-anomaly propagation for ellipses", "[kepler_drift]") {
   std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> u01(0, 1);
+  keeler_test::uniform_real u01(0, 1);
   double worst = 0;
   for (int k = 0; k < 20000; ++k) {
     const double e = k % 10 == 0 ? 0.9999 : 0.999 * u01(rng);
@@ -113,7 +113,7 @@ TEST_CASE("the Wisdom-Holman regime: ANCHORS particles over one 15000 d step", "
 
 TEST_CASE("drift matches analytic propagation for hyperbolas", "[kepler_drift]") {
   std::mt19937_64 rng(22);
-  std::uniform_real_distribution<double> u01(0, 1);
+  keeler_test::uniform_real u01(0, 1);
   double worst = 0;
   for (int k = 0; k < 5000; ++k) {
     const double e = 1 + std::pow(10.0, -4 + 6 * u01(rng));  // 1.0001 .. 101
@@ -134,7 +134,7 @@ TEST_CASE("drift matches analytic propagation for hyperbolas", "[kepler_drift]")
 
 TEST_CASE("drift(dt) then drift(-dt) returns to the start", "[kepler_drift]") {
   std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> u01(0, 1);
+  keeler_test::uniform_real u01(0, 1);
   double worst = 0;
   for (int k = 0; k < 20000; ++k) {
     const bool hyp = k % 4 == 0;
@@ -164,7 +164,7 @@ TEST_CASE("drift(dt) then drift(-dt) returns to the start", "[kepler_drift]") {
 
 TEST_CASE("energy and angular momentum are conserved to ~1e-14", "[kepler_drift]") {
   std::mt19937_64 rng(24);
-  std::uniform_real_distribution<double> u01(0, 1);
+  keeler_test::uniform_real u01(0, 1);
   // Moderate orbits (e <= 0.5, the debris-disk regime): relative changes
   // below 1e-14. All orbits (e to 0.95, hyperbolas to e = 11): the change is
   // bounded by round-off of the largest terms, eps GM / r_min, times the

@@ -27,11 +27,12 @@ TEST_CASE("annulus areas against a Monte-Carlo count", "[eccentric_grid]") {
   // Uniform points in a box; the fraction in each annulus estimates its area.
   keeler::eccentric_grid<> g(0.11, 0.3, 100, 220, 10);
   std::mt19937_64 rng(6);
-  std::uniform_real_distribution<double> u(-260, 260);
+  keeler_test::uniform_real u(-260, 260);
   const long n = 4000000;
   std::vector<long> count(g.size(), 0);
   for (long k = 0; k < n; ++k) {
-    const long b = g.bin(u(rng), u(rng));
+    const double x = u(rng), y = u(rng);  // sequenced: argument order is unspecified
+    const long b = g.bin(x, y);
     if (b >= 0) ++count[std::size_t(b)];
   }
   const double box = 520.0 * 520.0;

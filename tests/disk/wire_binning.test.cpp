@@ -91,7 +91,7 @@ TEST_CASE("snapshot density converges to the wire profile", "[wire]") {
   REQUIRE(wb.add(shape));
   const auto wire_profile = wb.surface_density();
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> um(0, 2 * pi);
+  keeler_test::uniform_real um(0, 2 * pi);
   std::vector<double> dist;
   for (std::size_t n : {1000u, 4000u, 16000u, 64000u}) {
     std::vector<double> x, y;

@@ -26,17 +26,22 @@ struct anchors {
   }
 
   /// n test particles, heliocentric, ids 0..n-1 (elements about G M*).
+  /// The draws are sequenced statements through keeler::uniform, so a seed
+  /// gives the same particles with every compiler and standard library (in
+  /// the order GCC used when they were drawn inside one argument list:
+  /// Omega, then M, i, e, a).
   static keeler::particle_batch<> particles(std::size_t n, std::uint64_t seed) {
     constexpr double pi = std::numbers::pi;
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> ua(120, 140), ui(0, 0.025), uang(0, 2 * pi),
-        ue(0.09, 0.13);
     keeler::particle_batch<> b;
     b.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
-      const double Omega = uang(rng);
-      const auto el = keeler::orbital_elements<>::from_mean_anomaly(ua(rng), ue(rng), ui(rng),
-                                                                    Omega, -Omega, uang(rng));
+      const double Omega = keeler::uniform(rng, 0.0, 2 * pi);
+      const double M = keeler::uniform(rng, 0.0, 2 * pi);
+      const double inc = keeler::uniform(rng, 0.0, 0.025);
+      const double e = keeler::uniform(rng, 0.09, 0.13);
+      const double a = keeler::uniform(rng, 120.0, 140.0);
+      const auto el = keeler::orbital_elements<>::from_mean_anomaly(a, e, inc, Omega, -Omega, M);
       b.push_back(std::int64_t(k), keeler::state_from_elements(el, gm_star()));
     }
     return b;

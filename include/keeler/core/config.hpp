@@ -16,6 +16,16 @@
   }                          \
   }
 
+/// Tells the compiler that the next loop's iterations are independent (the
+/// batched kernels' lane loops): GCC's ivdep, Clang's assume_safety.
+#if defined(__clang__)
+#define KEELER_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define KEELER_IVDEP _Pragma("GCC ivdep")
+#else
+#define KEELER_IVDEP
+#endif
+
 KEELER_NAMESPACE_BEGIN
 /// Library version as {major, minor, patch}.
 struct version_info {

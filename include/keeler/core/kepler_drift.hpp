@@ -377,7 +377,7 @@ template <int Iterations, std::size_t Lanes, class T, class GmOf>
 void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx,
                  T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
                  unsigned char* __restrict ok) {
-#pragma GCC ivdep
+KEELER_IVDEP
   for (std::size_t k = 0; k < Lanes; ++k)
     ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt);
 }

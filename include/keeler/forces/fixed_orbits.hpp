@@ -21,9 +21,10 @@
 // of fused multiply-adds and no trigonometry.
 // S starts at 64 and doubles until the table matches the exact solution
 // between the nodes to table_tolerance (1e-14, relative to |r|, |v| and
-// r^-3) at every piece (S = 128 for e <~ 0.3; more pieces for eccentric
-// planets: 256 at e = 0.5, 4096 at e = 0.8; at most max_segments = 2^14,
-// which leaves ~1e-13 at e = 0.9; table_error() says what was reached).
+// r^-3) at every piece (64 pieces at e = 0.123, 256 at 0.5, 2048 at 0.8,
+// 4096 at 0.9; at most max_segments = 2^14, enough for e = 0.95;
+// table_error() says what was reached). The exact samples are computed in
+// long double (see exact_state).
 #pragma once
 
 #include <keeler/core/anomaly.hpp>
@@ -162,32 +163,44 @@ class fixed_orbit_planets {
   }
 
   // The exact state at mean anomaly m (Kepler's equation, bracketed solver):
-  // x, y, z, 1/r^3, vx, vy, vz, 0.
-  static typename detail::piecewise_table<T>::sample exact_state(const orbit& o, T m) {
-    const T E = eccentric_from_mean(m, o.e);
-    const T se = std::sin(E), ce = std::cos(E);
-    const T edot = o.n / (T(1) - o.e * ce);
-    const vec3<T> r = (o.a * (ce - o.e)) * o.P + (o.a * o.s * se) * o.Q;
-    const vec3<T> v = (-o.a * se * edot) * o.P + (o.a * o.s * ce * edot) * o.Q;
-    const T rn = r.norm();
-    return {r[0], r[1], r[2], T(1) / (rn * rn * rn), v[0], v[1], v[2], T(0)};
+  // x, y, z, 1/r^3, vx, vy, vz, 0. In long double, with m formed in long
+  // double from the piece and u: near periapsis of an eccentric orbit the
+  // state amplifies an error in M by v / (n r) (15 at e = 0.8), and M = 2 pi
+  // rounded to double would put every node and check point off by ~2e-14,
+  // a floor below which no table could be checked (seen with Clang at e =
+  // 0.8; GCC's rounding happened to pass). The runtime conditioning of
+  // t -> M is the caller's (fixed_orbits.test.cpp states it).
+  static typename detail::piecewise_table<T>::sample exact_state(const orbit& o, long double m) {
+    using L = long double;
+    const L e = L(o.e), a = L(o.a);
+    const L E = eccentric_from_mean<L>(m, e);
+    const L se = std::sin(E), ce = std::cos(E);
+    const L edot = L(o.n) / (L(1) - e * ce);
+    const L s = std::sqrt((L(1) - e) * (L(1) + e));
+    L r[3], v[3];
+    for (int q = 0; q < 3; ++q) {
+      r[q] = a * (ce - e) * L(o.P[q]) + a * s * se * L(o.Q[q]);
+      v[q] = -a * se * edot * L(o.P[q]) + a * s * ce * edot * L(o.Q[q]);
+    }
+    const L rn = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    return {T(r[0]), T(r[1]), T(r[2]), T(L(1) / (rn * rn * rn)), T(v[0]), T(v[1]), T(v[2]), T(0)};
   }
 
   // Every piece from the exact solution at its nodes; then the largest
   // relative difference from the exact solution at points between the nodes.
   static void build_table(orbit& o) {
     using table_t = detail::piecewise_table<T>;
-    const T h = T(2) * std::numbers::pi_v<T> / T(o.segments);
+    const long double h = 2 * std::numbers::pi_v<long double> / (long double)o.segments;
+    auto mean_anomaly = [&](std::size_t seg, T u) { return ((long double)seg + ((long double)u + 1) / 2) * h; };
     o.table.clear();
     o.table.reserve(o.segments);
     o.error = T(0);
     for (std::size_t seg = 0; seg < o.segments; ++seg) {
       std::array<typename table_t::sample, table_t::coefficients> at;
-      for (std::size_t k = 0; k < table_t::coefficients; ++k)
-        at[k] = exact_state(o, T(seg) * h + (table_t::node(k) + T(1)) * T(0.5) * h);
+      for (std::size_t k = 0; k < table_t::coefficients; ++k) at[k] = exact_state(o, mean_anomaly(seg, table_t::node(k)));
       o.table.append(at);
       for (const double u : table_t::check_points)
-        o.error = std::max(o.error, o.table.difference(seg, T(u), exact_state(o, T(seg) * h + (T(u) + T(1)) * T(0.5) * h)));
+        o.error = std::max(o.error, o.table.difference(seg, T(u), exact_state(o, mean_anomaly(seg, T(u)))));
     }
   }
 
