@@ -14,6 +14,8 @@ option(KEELER_BUILD_EXAMPLES   "Build the example programs"                ${KEE
 option(KEELER_BUILD_BENCHMARKS "Build the Google Benchmark executable"     ${KEELER_TOP_LEVEL})
 option(KEELER_INSTALL          "Generate install and export rules"         ${KEELER_TOP_LEVEL})
 option(KEELER_NATIVE "Compile tests, examples and benchmarks with -O3 -march=native" ON)
+option(KEELER_WERROR "Treat warnings in keeler's own tests, examples and benchmarks as errors" OFF)
+set(KEELER_MARCH "" CACHE STRING "-march for keeler's own programs instead of native (e.g. x86-64-v3)")
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -34,8 +36,13 @@ add_library(keeler_project_options INTERFACE)
 # never reads errno. Consumers who want the batched kernels vectorized pass
 # it too (docs/conventions.md, "Compiler flags").
 target_compile_options(keeler_project_options INTERFACE -Wall -Wextra -Wpedantic -fno-math-errno)
-if(KEELER_NATIVE)
+if(KEELER_MARCH)
+  target_compile_options(keeler_project_options INTERFACE -O3 -march=${KEELER_MARCH})
+elseif(KEELER_NATIVE)
   target_compile_options(keeler_project_options INTERFACE -O3 -march=native)
+endif()
+if(KEELER_WERROR)
+  target_compile_options(keeler_project_options INTERFACE -Werror)
 endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -55,6 +62,11 @@ if(KEELER_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/keelerConfig.cmake
                 ${PROJECT_BINARY_DIR}/keelerConfigVersion.cmake
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/keeler)
+  # keeler.pc finds its prefix relative to its own directory (relocatable).
+  file(RELATIVE_PATH KEELER_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_DATADIR}/pkgconfig" "/prefix")
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_DATADIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+    message(FATAL_ERROR "keeler: CMAKE_INSTALL_DATADIR and CMAKE_INSTALL_INCLUDEDIR must be relative for a relocatable package")
+  endif()
   configure_file(cmake/keeler.pc.in ${PROJECT_BINARY_DIR}/keeler.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/keeler.pc
           DESTINATION ${CMAKE_INSTALL_DATADIR}/pkgconfig)

@@ -4,8 +4,7 @@
 
 #include <keeler/core/config.hpp>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>  // cross products
+#include <keeler/core/detail/eigen.hpp>
 
 KEELER_NAMESPACE_BEGIN
 

@@ -36,7 +36,7 @@
 #include <keeler/core/error.hpp>
 #include <keeler/secular/laplace_coefficients.hpp>
 
-#include <Eigen/Dense>
+#include <keeler/core/detail/eigen.hpp>
 
 #include <cmath>
 #include <complex>

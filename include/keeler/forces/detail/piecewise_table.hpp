@@ -11,7 +11,7 @@
 
 #include <keeler/core/config.hpp>
 
-#include <Eigen/Core>
+#include <keeler/core/detail/eigen.hpp>
 
 #include <algorithm>
 #include <array>
