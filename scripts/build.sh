@@ -3,5 +3,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/deps.sh"
-cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# KEELER_CMAKE_ARGS: extra configure options (CI: -DKEELER_WERROR=ON).
+# shellcheck disable=SC2086
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release ${KEELER_CMAKE_ARGS:-} >/dev/null
 cmake --build "$root/build" -j "$(nproc)" "$@"

@@ -66,7 +66,7 @@ target_compile_options(keeler_standalone_headers PRIVATE -Wall -Wextra -Wpedanti
 add_test(NAME consumers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
-set_tests_properties(consumers PROPERTIES TIMEOUT 600)
+set_tests_properties(consumers PROPERTIES TIMEOUT 600 LABELS build)
 
 # Misuses of the templates are compile errors that say what is wrong: each
 # file compiles with -DKEELER_CORRECT and fails without it, with the message.
@@ -77,6 +77,7 @@ function(keeler_compile_fail name expect)
             -D "EXPECT=${expect}"
             -D "INCLUDES=${PROJECT_SOURCE_DIR}/include;$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;>;${Boost_INCLUDE_DIRS}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/check.cmake)
+  set_tests_properties(compile_fail_${name} PROPERTIES LABELS build)
 endfunction()
 keeler_compile_fail(gravity_twice_wisdom_holman "gravity is counted twice")
 keeler_compile_fail(gravity_twice_bulirsch_stoer "gravity is counted twice")

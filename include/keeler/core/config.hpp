@@ -17,9 +17,12 @@
   }
 
 /// Tells the compiler that the next loop's iterations are independent (the
-/// batched kernels' lane loops): GCC's ivdep, Clang's assume_safety.
+/// batched kernels' lane loops): GCC's ivdep. Clang vectorizes those loops
+/// from their __restrict pointers alone (checked with -Rpass=loop-vectorize:
+/// width 8 with AVX-512), and its assume_safety would turn a loop it cannot
+/// vectorize (under the sanitizers) into a warning, so it gets nothing.
 #if defined(__clang__)
-#define KEELER_IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#define KEELER_IVDEP
 #elif defined(__GNUC__)
 #define KEELER_IVDEP _Pragma("GCC ivdep")
 #else

@@ -1,0 +1,13 @@
+# libFuzzer drivers for keeler's file readers (Clang only): each built with
+# AddressSanitizer and UndefinedBehaviorSanitizer, run by run.sh for a fixed
+# time from the seeds in corpus/.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "KEELER_BUILD_FUZZERS needs Clang (libFuzzer): configure with CXX=clang++-16")
+endif()
+foreach(reader npy csv manifest)
+  add_executable(fuzz_${reader} fuzz_${reader}.cpp)
+  target_link_libraries(fuzz_${reader} PRIVATE keeler::keeler)
+  target_compile_options(fuzz_${reader} PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined
+                         -fno-sanitize-recover=undefined -Wall -Wextra -Wpedantic -Werror)
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer,address,undefined)
+endforeach()

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Runs each fuzzer for SECONDS (default 60) from the committed seeds, with
+# a scratch corpus under WORK; prints each one's executions. Exits nonzero
+# if a fuzzer found a crash, a leak, undefined behaviour, an unexpected
+# exception or an allocation above 64 MB.
+#   usage: run.sh <fuzzer build dir> <work dir> [seconds]
+set -euo pipefail
+bin="$1"
+work="$2"
+seconds="${3:-60}"
+seeds="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/corpus"
+rm -rf "$work"
+mkdir -p "$work"
+for reader in npy csv manifest; do
+  mkdir -p "$work/$reader"
+  log="$work/$reader.log"
+  if ! "$bin/fuzz_$reader" -max_total_time="$seconds" -malloc_limit_mb=64 -rss_limit_mb=1024 \
+       -print_final_stats=1 -artifact_prefix="$work/$reader-" "$work/$reader" "$seeds/$reader" >"$log" 2>&1; then
+    echo "fuzz_$reader FAILED:" >&2
+    tail -40 "$log" >&2
+    exit 1
+  fi
+  echo "fuzz_$reader: $(sed -n 's/^stat::number_of_executed_units: *//p' "$log") executions in ${seconds} s, no failure"
+done
