@@ -16,4 +16,9 @@ if(KEELER_BUILD_TESTS)
   add_test(NAME example_kepler_orbit COMMAND kepler_orbit)
   add_test(NAME example_blowout_grain COMMAND blowout_grain)
   add_test(NAME example_planet_belt COMMAND planet_belt)
+  # The Fomalhaut example refuses bad options and survives a full disk.
+  add_test(NAME example_fomalhaut_command_line
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/cli.sh $<TARGET_FILE:fomalhaut>
+            ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+  set_tests_properties(example_fomalhaut_command_line PROPERTIES TIMEOUT 600)
 endif()

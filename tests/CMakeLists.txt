@@ -114,3 +114,11 @@ add_test(NAME readme_program COMMAND readme_program)
 add_test(NAME readme_program_in_docs
   COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/readme_program.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/index_program.cpp)
+
+# The Kepler drift over random conics (tests/tools/kepler_sweep.cpp): 10^6 of
+# them here; `build/tests/kepler_sweep --count 1e8` runs the full sweep.
+add_executable(kepler_sweep tools/kepler_sweep.cpp)
+target_link_libraries(kepler_sweep PRIVATE keeler::keeler keeler_project_options)
+target_include_directories(kepler_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME kepler_sweep_1e6 COMMAND kepler_sweep --count 1000000)
+set_tests_properties(kepler_sweep_1e6 PROPERTIES TIMEOUT 600)

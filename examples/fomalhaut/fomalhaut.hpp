@@ -144,9 +144,7 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
 /// Rows (id, x, y, z, vx, vy, vz, beta) in a .npy file (keeler::batch_rows).
 inline void write_batch(const fs::path& path, const keeler::particle_batch<>& b) {
   const auto rows = keeler::batch_rows(b);
-  const fs::path tmp = path.string() + ".tmp";
-  keeler::write_npy(tmp.string(), rows.data, rows.shape);
-  fs::rename(tmp, path);  // atomic: a crash leaves the old file or the new one
+  keeler::write_npy(path.string(), rows.data, rows.shape);  // a failure or a crash leaves the old file
 }
 
 inline keeler::particle_batch<> read_batch(const fs::path& path) {

@@ -51,9 +51,19 @@ double number(const std::string& k, const std::string& v) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != v.size() || !std::isfinite(x))
+  if (v.empty() || used != v.size() || !std::isfinite(x))
     throw keeler::invalid_input("fomalhaut: " + k + " = " + v + " must be a number");
   return x;
+}
+
+// The value of option k as a whole number in [lo, hi], or an error naming
+// the value and the rule (a negative count must not wrap to 2^64 - 5).
+std::uint64_t whole(const std::string& k, const std::string& v, double lo, double hi) {
+  const double x = number(k, v);
+  if (x != std::floor(x) || x < lo || x > hi)
+    throw keeler::invalid_input("fomalhaut: " + k + " = " + v + " must be a whole number from " +
+                                fmt(lo, "%.0f") + " to " + fmt(hi, "%.0f"));
+  return std::uint64_t(x);
 }
 
 std::vector<double> parse_list(const std::string& v) {
@@ -77,6 +87,7 @@ options parse(int argc, char** argv) {
     }
     if (k.rfind("--", 0) != 0 || i + 1 >= argc)
       throw keeler::invalid_input("fomalhaut: argument '" + k + "' must be an option followed by a value");
+    if (kv.count(k)) throw keeler::invalid_input("fomalhaut: option " + k + " given twice");
     kv[k] = argv[++i];
   }
   o.preset = kv.count("--preset") ? kv["--preset"] : "paper";
@@ -96,12 +107,12 @@ options parse(int argc, char** argv) {
     if (k == "--preset") continue;
     else if (k == "--models") o.masses = parse_list(v);
     else if (k == "--out") o.out = v;
-    else if (k == "--threads") o.s.threads = unsigned(number(k, v));
-    else if (k == "--particles") o.s.particles = std::size_t(number(k, v));
+    else if (k == "--threads") o.s.threads = unsigned(whole(k, v, 1, 4096));
+    else if (k == "--particles") o.s.particles = std::size_t(whole(k, v, 1, 1e9));
     else if (k == "--t-age") o.s.t_age = number(k, v);
     else if (k == "--t-col") o.s.t_col = number(k, v);
     else if (k == "--chunk") o.s.chunk = number(k, v);
-    else if (k == "--seed") o.s.seed = std::uint64_t(number(k, v));
+    else if (k == "--seed") o.s.seed = whole(k, v, 0, 0x1p53);  // every integer up to 2^53 is exact
     else if (k == "--hill-check") {
       if (v != "end" && v != "step")
         throw keeler::invalid_input("fomalhaut: --hill-check = " + v + " must be end or step");
@@ -121,10 +132,10 @@ options parse(int argc, char** argv) {
       throw keeler::invalid_input("fomalhaut: --models value " + fmt(m, "%g") +
                                   " must be one of the paper's masses 0.1, 0.3, 1, 3, 10 (M_J)");
   }
-  if (o.s.particles < 1) throw keeler::invalid_input("fomalhaut: --particles must be >= 1");
-  if (o.s.threads < 1) throw keeler::invalid_input("fomalhaut: --threads must be >= 1");
-  if (!(o.s.t_age > 0) || !(o.s.t_col > 0) || !(o.s.chunk > 0))
-    throw keeler::invalid_input("fomalhaut: --t-age, --t-col and --chunk must be > 0");
+  for (auto [name, value] : {std::pair{"--t-age", o.s.t_age}, {"--t-col", o.s.t_col}, {"--chunk", o.s.chunk}})
+    if (!(value > 0))
+      throw keeler::invalid_input(std::string("fomalhaut: ") + name + " = " + fmt(value, "%g") + " must be > 0 (yr)");
+  if (o.masses.empty()) throw keeler::invalid_input("fomalhaut: --models must name at least one mass");
   return o;
 }
 
@@ -231,7 +242,7 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
   }
   keeler::write_csv((out / "summary.csv").string(), t);
 
-  std::ofstream md(out / "report.md");
+  std::ostringstream md;
   md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, preset `" << o.preset << "`\n\n"
      << "N_tp(0) = " << o.s.particles << ", t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col
      << " yr, dt = 15000 d, BS eps = " << o.s.eps << ", seed " << o.s.seed << ", e_pl from "
@@ -265,6 +276,7 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
     md << r.m.m_pl_mj << " M_J " << fmt(r.t_step1, "%.1f") << " s (Step 1) + " << fmt(r.t_step2, "%.1f")
        << " s (Steps 2-3); ";
   md << "on " << o.s.threads << " threads (steps read from an earlier run's files take ~0 s).\n";
+  keeler::replace_file((out / "report.md").string(), "report", [&](std::ostream& f) { f << md.str(); });
 }
 
 }  // namespace
@@ -273,7 +285,7 @@ int main(int argc, char** argv) {
   try {
     std::cout.setf(std::ios::unitbuf);  // progress lines appear at once, also in a log
     const options o = parse(argc, argv);
-    fs::create_directories(o.out);
+    keeler::make_writable_directory(o.out, "fomalhaut: output directory");
     std::cout << "Fomalhaut (Chiang et al. 2009), preset " << o.preset << ": " << o.s.particles
               << " parents, t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col << " yr, " << o.s.threads
               << " threads, output in " << o.out.string() << "\n";
@@ -284,7 +296,10 @@ int main(int argc, char** argv) {
     write_summary(o.out, o, rs);
     std::cout << "\nreport: " << (o.out / "report.md").string() << "\n";
     return 0;
-  } catch (const std::exception& e) {
+  } catch (const keeler::invalid_input& e) {  // a bad option: nothing was run
+    std::cerr << e.what() << "\n(fomalhaut --help lists the options)\n";
+    return 2;
+  } catch (const std::exception& e) {  // files: what was finished is kept in the output directory
     std::cerr << e.what() << "\n";
     return 1;
   }

@@ -29,6 +29,7 @@
 #include <keeler/io/checkpoint.hpp>
 #include <keeler/io/csv.hpp>
 #include <keeler/io/npy.hpp>
+#include <keeler/io/replace_file.hpp>
 #include <keeler/secular/forced_orbit.hpp>
 #include <keeler/secular/laplace_coefficients.hpp>
 #include <keeler/secular/laplace_lagrange.hpp>

@@ -1,6 +1,7 @@
 #include <keeler/core/kepler_drift.hpp>
 
 #include "support/anchors_system.hpp"
+#include "support/kepler_sweep.hpp"
 #include "test_helpers.hpp"
 
 #include <catch2/catch.hpp>
@@ -41,6 +42,31 @@ cartesian_state<> analytic(const cartesian_state<>& s0, double dt, double gm) {
 }
 cartesian_state<> analytic(const orbital_elements<>& el, double dt, double gm) {
   return analytic(keeler::state_from_elements(el, gm), dt, gm);
+}
+
+// An independent reference for a hyperbola in long double, by the absolute
+// hyperbolic anomaly and the perifocal frame (not the f and g functions, and
+// not the true anomaly, which far out holds too few digits of H): H0 from
+// e sinh H0 = r.v / sqrt(GM |a|), M advanced by n dt, H from Kepler's
+// equation, r = |a| ((e - cosh H) P + sqrt(e^2 - 1) sinh H Q).
+cartesian_state<> analytic_hyperbolic(const cartesian_state<>& s0, double dt, double gm) {
+  using L = long double;
+  using std::sqrt, std::asinh, std::sinh, std::cosh;
+  const keeler::vec3<L> r = s0.r.cast<L>(), v = s0.v.cast<L>();
+  const L GM = gm, r0 = r.norm();
+  const L abs_a = GM / (v.squaredNorm() - 2 * GM / r0);
+  const keeler::vec3<L> h = r.cross(v);
+  const keeler::vec3<L> e_vec = v.cross(h) / GM - r / r0;
+  const L e = e_vec.norm();
+  const keeler::vec3<L> P = e_vec / e, Q = h.cross(P) / h.norm();
+  const L n = sqrt(GM / (abs_a * abs_a * abs_a));
+  const L H0 = asinh(r.dot(v) / sqrt(GM * abs_a) / e);
+  const L H = keeler::hyperbolic_from_mean(e * sinh(H0) - H0 + n * L(dt), e);
+  const L b = abs_a * sqrt(e * e - 1);
+  const keeler::vec3<L> rn = abs_a * (e - cosh(H)) * P + b * sinh(H) * Q;
+  const L Hdot = n / (e * cosh(H) - 1);
+  const keeler::vec3<L> vn = -abs_a * sinh(H) * Hdot * P + b * cosh(H) * Hdot * Q;
+  return {rn.cast<double>(), vn.cast<double>()};
 }
 
 // The ANCHORS test system's particles (tests/support/anchors_system.hpp).
@@ -388,4 +414,67 @@ TEST_CASE("invalid drift input throws naming the value", "[kepler_drift]") {
   CHECK_THROWS_WITH(keeler::kepler_drift(b, 1.0, 1.0),
                     "kepler_drift (batch): r.x = inf must be finite (particle index 1, id 6)");
   CHECK_THROWS_AS(keeler::kepler_drift(b, 1.0, -1.0), keeler::invalid_input);
+}
+
+TEST_CASE("the hardest conics of the sweep: hyperbolas entering from far out", "[kepler_drift][sweep]") {
+  // Conics from tests/tools/kepler_sweep (seed 1; the index in each comment).
+  // The first six failed before the inbound hyperbolic form (e ~ 115-4400,
+  // entering from 10^4-10^13 au); the rest gave the worst energy, angular
+  // momentum, round trip and batch-scalar difference of the 10^8 sweep.
+  namespace sw = keeler_test::sweep;
+  struct hard {
+    const char* what;
+    vec3<> r, v;
+    double gm, dt;
+  };
+  const hard cases[] = {
+      {"804", {0x1.573a1ce415bbdp+12, 0x1.68d28c7eb9ba1p+8, -0x1.11e7d4871e7e6p+14},
+       {0x1.026cd24739812p-5, 0x1.85d95fb2c6bafp-7, -0x1.c6e718bc0f09dp-5}, 0x1.77fc5f49bbb3fp-6, -0x1.00ae72f75c338p+46},
+      {"1803", {-0x1.a529d51ed45cep+10, -0x1.b81c36cfb7952p+11, -0x1.59048af7f6606p+11},
+       {-0x1.70e8ef314878ep-7, 0x1.4250ffb65c569p-6, 0x1.1885bded3e80cp-4}, 0x1.55394c4976f37p-9, 0x1.575bc7eff1e5p+43},
+      {"2447", {0x1.92a1eade4e6c9p+3, -0x1.471c28ccbcc51p+3, -0x1.1cca6c72bcd3bp+3},
+       {0x1.4871970b73c86p+1, -0x1.951f0fbe6cacap+1, -0x1.fa350f094664cp+1}, 0x1.991bc5cb5c6e2p+0, 0x1.113f127c56d7bp+27},
+      {"2846", {0x1.5488061eb1cc3p+14, 0x1.1c469c5b80067p+16, 0x1.ba327db302a32p+14},
+       {0x1.7a3a0f6e65fcbp-9, 0x1.99ae36d12866p-9, -0x1.dd08304795bdbp-10}, 0x1.829432edf5843p-13, 0x1.071515ffe0196p+52},
+      {"3148", {-0x1.d066bd561e2a3p-8, 0x1.08d89390735ebp-9, 0x1.9eb6b6e9908d7p-8},
+       {0x1.05199f336db63p+8, -0x1.dcc1b8cca535ap+6, -0x1.f9932a0beeb34p+7}, 0x1.2e47a7542cf5cp-5, 0x1.9262627a031fdp+10},
+      {"18215", {0x1.111c3cc34a3e3p+1, -0x1.b99a6ca23c358p-1, 0x1.13bcd51de04f8p+1},
+       {-0x1.eb01bf953e95fp+6, 0x1.21281e75034cap+7, -0x1.6d9fc3b19779bp+7}, 0x1.69b6983757614p+5, 0x1.5e03218f4a891p+20},
+      {"10507564 (energy)", {0x1.99ca2216a5288p+0, -0x1.3db36a9633f9ap-2, 0x1.418e424939b69p+1},
+       {0x1.9a63a908566a6p-3, 0x1.55850bce90abep-3, 0x1.71993a4aadeccp-2}, 0x1.c7a521bc9a98dp-3, -0x1.cdc6d11e01ea7p+2},
+      {"49305882 (angular momentum)", {0x1.025f4274a8b54p-6, -0x1.c9442ea886448p-6, 0x1.07c78a3b6eca8p-6},
+       {-0x1.49dbd1c0090fdp+1, 0x1.287affea8fa86p+0, -0x1.240de3c12a964p-1}, 0x1.8415d8e7606b9p-4, 0x1.4edd0a8c58d13p-6},
+      {"44884987 (round trip, flyby of q = 0.017 au from 299 au)", {-0x1.0742fcfb331bap+4, 0x1.f63da7ddd1efcp+7, -0x1.42a051fbbc91ap+7},
+       {-0x1.442e4d8a347c8p-6, 0x1.34a70fbb8a833p-2, -0x1.8c8fd40737ea8p-3}, 0x1.4e3644d307f73p-9, -0x1.9112b40199f38p+10},
+      {"62545838 (round trip, 10^8 sweep after the flyby factor)", {-0x1.699a53dc3dfccp-8, -0x1.39f31c64ed9eap-7, 0x1.e617d0e10240cp-6},
+       {-0x1.04dcb35deaf08p+2, -0x1.26289cb9bf24ep+1, 0x1.bd32e4961db8ap+0}, 0x1.00e453752c00bp+7, 0x1.2f4ee68680f21p-11},
+      {"63261806 (batch)", {0x1.dd250c3c83cfap-11, 0x1.5727ac7915cb6p-11, 0x1.00e168c97cc53p-7},
+       {-0x1.59b614ffbe86dp+4, 0x1.38696e7827b65p+5, -0x1.a50230a9a5e2dp-1}, 0x1.f8e4ee420bfbbp+3, -0x1.b7808cf4e3537p-27},
+  };
+  double worst_ref = 0;
+  for (const auto& h : cases) {
+    INFO("conic " << h.what);
+    const sw::conic c{h.r, h.v, h.gm, h.dt, 0, 0};
+    const auto m = sw::measure(c);
+    REQUIRE(m.ok);
+    CHECK(m.energy <= sw::bound);
+    CHECK(m.angular <= sw::bound);
+    CHECK(m.back <= sw::bound);
+    // The return leg from the far point against an independent reference:
+    // the elements in long double, M advanced by n dt (the hyperbolic
+    // Kepler equation solved there), back to a state.
+    const cartesian_state<> far{m.r1, m.v1};
+    const bool hyperbola = 2 * h.gm / far.r.norm() < far.v.squaredNorm();
+    const auto ref = hyperbola ? analytic_hyperbolic(far, -h.dt, h.gm) : analytic(far, -h.dt, h.gm);
+    auto s = far;
+    REQUIRE(keeler::kepler_drift(s, -h.dt, h.gm).ok());
+    const sw::conic back{far.r, far.v, h.gm, -h.dt, 0, 0};
+    const double k = sw::kappa(back, sw::arc_of(back, s.r, s.v));
+    // kappa is relative to the leg's start, |far.r|.
+    const double err = (s.r - ref.r).norm() / far.r.norm() / (eps<double> * k);
+    worst_ref = std::max(worst_ref, err);
+    CHECK(err <= sw::bound);
+  }
+  WARN("hardest conics, return leg against the long-double reference: worst " << worst_ref
+       << " eps times its conditioning");
 }

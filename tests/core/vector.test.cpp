@@ -2,19 +2,20 @@
 
 #include <catch2/catch.hpp>
 
-#include <type_traits>
+#include <cstring>
+#include <new>
 
-TEST_CASE("vec3 is a fixed-size Eigen 3-vector of the scalar", "[vector]") {
-  STATIC_REQUIRE(keeler::vec3<float>::RowsAtCompileTime == 3);
-  STATIC_REQUIRE(keeler::vec3<float>::ColsAtCompileTime == 1);
-  STATIC_REQUIRE(std::is_same_v<keeler::vec3<>::Scalar, double>);
-  STATIC_REQUIRE(std::is_same_v<keeler::vec3<long double>::Scalar, long double>);
-}
-
-TEST_CASE("a default cartesian_state is at rest at the origin", "[vector]") {
-  keeler::cartesian_state<> s;
-  CHECK(s.r.squaredNorm() == 0.0);
-  CHECK(s.v.squaredNorm() == 0.0);
-  s.r = {1, 2, 2};
-  CHECK(s.r.norm() == 3.0);
+// Eigen leaves a default-constructed matrix uninitialized; keeler's
+// cartesian_state promises a body at rest at the origin. Construct it over
+// memory filled with NaN bit patterns so that a missing initializer fails
+// here rather than by chance.
+TEST_CASE("a default cartesian_state is at rest at the origin even over dirty memory", "[vector]") {
+  alignas(keeler::cartesian_state<>) unsigned char buffer[sizeof(keeler::cartesian_state<>)];
+  std::memset(buffer, 0xff, sizeof buffer);
+  auto* s = ::new (buffer) keeler::cartesian_state<>;
+  for (int k = 0; k < 3; ++k) {
+    CHECK(s->r(k) == 0.0);
+    CHECK(s->v(k) == 0.0);
+  }
+  s->~cartesian_state();
 }

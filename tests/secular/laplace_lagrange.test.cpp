@@ -58,6 +58,13 @@ TEST_CASE("Jupiter-Saturn: Murray & Dermott's example", "[laplace_lagrange]") {
   // With one mode at f = 0, the other is the trace of B = -(A11 + A22).
   CHECK(f(0) == Approx(-tr).epsilon(1e-5));
   CHECK(std::abs(f(1) * arcsec_per_rad) < 1e-9);
+  // The book's frequencies, M&D eqs. 7.34-7.39 (p. 280), in deg/yr to the six
+  // digits printed: g1 = 9.63435e-4, g2 = 6.09908e-3, f2 = -7.06251e-3
+  // (3.468, 21.957, -25.425 arcsec/yr). Half a unit in the sixth digit.
+  constexpr double deg_per_rad = 180.0 / pi;
+  CHECK(std::abs(g(0) * deg_per_rad - 9.63435e-4) <= 0.5e-9);
+  CHECK(std::abs(g(1) * deg_per_rad - 6.09908e-3) <= 0.5e-8);
+  CHECK(std::abs(f(0) * deg_per_rad - (-7.06251e-3)) <= 0.5e-8);
   // The B rows sum to zero (so f = 0 is a mode: conservation of the total
   // angular momentum's direction).
   for (int j = 0; j < 2; ++j) CHECK(std::abs(ll.B().row(j).sum()) < 1e-15 * ll.B().cwiseAbs().maxCoeff());

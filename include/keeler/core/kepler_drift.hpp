@@ -35,6 +35,19 @@
 //    iterations in all; a solve that does not converge leaves the state
 //    untouched and reports drift_status::not_converged, never a NaN.
 //
+// 3. A hyperbola entered from far out, towards periapsis (|H0| > 1 with dt
+//    carrying H towards 0), goes instead through the absolute hyperbolic
+//    anomaly: H0 = asinh(e sinh H0 / e) with e sinh H0 = r0 . v0 /
+//    sqrt(GM |a|), e = sqrt(1 + h^2 / (GM |a|)), then e sinh H - H =
+//    e sinh H0 - H0 + n dt solved by hyperbolic_from_mean (anomaly.hpp), and
+//    f, g, fdot, gdot in y = H - H0 (Danby 1988 sec. 6.8). The universal
+//    equation cannot take this leg: started far out, its terms eta0 G2 and
+//    zeta0 G3 grow as e^|y| and cancel to leave dt, so a drift from 10^8 au
+//    in to a few au loses every digit of X and did not converge (such legs
+//    were 0.2% of random conics; tests/tools/kepler_sweep.cpp). In the
+//    absolute form, e sinh H0 is computed once, to eps, and the root H is
+//    small: the end state is as good as its conditioning allows.
+//
 // The scalar kepler_drift runs the same lane kernel as the batch (then the
 // universal solver if the lane is flagged). The compiler may fuse
 // multiply-adds differently in scalar and vector code, so scalar and batched
@@ -202,9 +215,63 @@ g_functions<T> universal_g(T beta, T X) {
   return {sinh(yy) / sb, T(2) * sh * sh / -beta, (sinh(yy) - yy) / (-beta * sb)};
 }
 
+/// The new state f r + g v, fdot r + gdot v, written only if it is finite
+/// and the new radius rn positive; false (state untouched) otherwise.
+template <class T>
+bool apply_f_and_g(vec3<T>& r, vec3<T>& v, T f, T g, T fdot, T gdot, T rn) {
+  const vec3<T> rn_vec = f * r + g * v;
+  const vec3<T> vn_vec = fdot * r + gdot * v;
+  if (!(rn_vec.allFinite() && vn_vec.allFinite() && rn > T(0))) return false;
+  r = rn_vec, v = vn_vec;
+  return true;
+}
+
+/// A hyperbola entered from far out towards periapsis (|H0| > 1 and dt
+/// carrying H towards 0 or past it), by the absolute hyperbolic anomaly; see
+/// the header comment. Returns false, with r and v untouched and res
+/// unchanged, when the case is not one for this form.
+template <class T>
+bool drift_hyperbolic_inbound(vec3<T>& r, vec3<T>& v, T dt, T gm, drift_result& res) {
+  using std::sqrt, std::abs, std::asinh, std::sinh, std::isfinite;
+  const T r0 = r.norm();
+  const T beta = T(2) * gm / r0 - v.squaredNorm();  // = -GM/|a|
+  if (!(beta < T(0))) return false;
+  const T abs_a = gm / -beta;
+  const T sqrt_gma = sqrt(gm * abs_a);
+  const T n = sqrt_gma / (abs_a * abs_a);      // sqrt(GM / |a|^3)
+  const T es0 = r.dot(v) / sqrt_gma;           // e sinh H0
+  const T h2 = r.cross(v).squaredNorm();
+  const T e = sqrt(T(1) + h2 / (gm * abs_a));  // no cancellation for a hyperbola
+  const T e_minus_1 = h2 / (gm * abs_a) / (T(1) + e);
+  const T H0 = asinh(es0 / e);
+  if (!(abs(H0) > T(1)) || !(H0 * dt < T(0)) || !isfinite(n * dt)) return false;
+  if (!(e_minus_1 > T(0))) return false;  // a radial orbit: the universal solver
+  // Kepler's equation e sinh H - H = M with M = M0 + n dt, M0 = e sinh H0 - H0
+  // from the state's e sinh H0 (hyperbolic_from_mean brackets and solves it).
+  const T M = (es0 - H0) + n * dt;
+  if (!isfinite(M)) return false;
+  const T H = hyperbolic_from_mean(M, e);
+  res.used_universal = true;
+  // Gauss f and g in the change y = H - H0 (Danby 1988, sec. 6.8), with
+  // cosh y - 1 = 2 sinh^2(y/2) and the new radius |a| ((e - 1) + e (cosh H - 1)),
+  // both free of cancellation.
+  const T y = H - H0;
+  const T shy = sinh(y), sh_half = sinh(T(0.5) * y), ch_half_H = sinh(T(0.5) * H);
+  const T cosh_y_m1 = T(2) * sh_half * sh_half;
+  const T rn = abs_a * (e_minus_1 + T(2) * e * ch_half_H * ch_half_H);
+  const T f = T(1) - abs_a / r0 * cosh_y_m1;
+  const T g = dt - (shy - y) / n;
+  const T fdot = -sqrt_gma * shy / (r0 * rn);
+  const T gdot = T(1) - abs_a * cosh_y_m1 / rn;
+  if (!apply_f_and_g(r, v, f, g, fdot, gdot, rn)) res.status = drift_status::not_converged;
+  return true;
+}
+
 /// The universal-variable solver for any conic; see the header comment.
 template <class T>
 drift_result drift_universal(vec3<T>& r, vec3<T>& v, T dt, T gm) {
+  drift_result hres;
+  if (drift_hyperbolic_inbound(r, v, dt, gm, hres)) return hres;
   using std::sqrt, std::abs, std::nearbyint, std::isfinite, std::pow;
   constexpr T eps = std::numeric_limits<T>::epsilon();
   constexpr T pi = std::numbers::pi_v<T>;
@@ -296,13 +363,7 @@ drift_result drift_universal(vec3<T>& r, vec3<T>& v, T dt, T gm) {
   const T g = r0 * G.g1 + eta0 * G.g2;
   const T fdot = -gm * G.g1 / (r0 * rn);
   const T gdot = T(1) - gm * G.g2 / rn;
-  const vec3<T> rn_vec = f * r + g * v;
-  const vec3<T> vn_vec = fdot * r + gdot * v;
-  if (!(rn_vec.allFinite() && vn_vec.allFinite() && rn > T(0))) {
-    res.status = drift_status::not_converged;
-    return res;
-  }
-  r = rn_vec, v = vn_vec;
+  if (!apply_f_and_g(r, v, f, g, fdot, gdot, rn)) res.status = drift_status::not_converged;
   return res;
 }
 

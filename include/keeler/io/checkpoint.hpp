@@ -30,6 +30,7 @@
 #include <keeler/core/error.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/io/npy.hpp>
+#include <keeler/io/replace_file.hpp>
 
 #include <array>
 #include <cstdint>
@@ -242,7 +243,7 @@ inline void write_checkpoint(const std::filesystem::path& dir, const checkpoint&
   for (const auto& [name, a] : c.arrays)
     detail::require(detail::checkpoint_name_ok(name), "write_checkpoint", "array name", name,
                     "must be 1-128 letters, digits, '_' or '-'");
-  fs::create_directories(dir);
+  make_writable_directory(dir, "checkpoint");
   std::optional<std::uint64_t> old;
   try {
     old = detail::checkpoint_generation(dir);
@@ -251,8 +252,10 @@ inline void write_checkpoint(const std::filesystem::path& dir, const checkpoint&
   }
   const std::uint64_t g = old ? *old + 1 : 1;
   const fs::path gd = detail::checkpoint_gen_dir(dir, g);
-  fs::remove_all(gd);  // a half-written generation from an earlier crash
-  fs::create_directories(gd);
+  std::error_code ec;
+  fs::remove_all(gd, ec);  // a half-written generation from an earlier crash
+  fs::create_directories(gd, ec);
+  if (ec) detail::checkpoint_fail(dir, "cannot create '" + gd.string() + "' (" + ec.message() + ")");
   std::string manifest = "keeler checkpoint " + std::to_string(detail::checkpoint_version) + "\n";
   for (const auto& [name, a] : c.arrays) {
     const fs::path f = gd / (name + ".npy");
@@ -279,10 +282,10 @@ inline void write_checkpoint(const std::filesystem::path& dir, const checkpoint&
     if (!out) detail::checkpoint_fail(dir, "cannot write current.tmp (disk full?)");
   }
   detail::sync_path(dir / "current.tmp", false);
-  fs::rename(dir / "current.tmp", dir / "current");  // the commit
+  fs::rename(dir / "current.tmp", dir / "current", ec);  // the commit
+  if (ec) detail::checkpoint_fail(dir, "cannot rename current.tmp to current (" + ec.message() + ")");
   detail::sync_path(dir, true);
   if (old && *old != g) {
-    std::error_code ec;
     fs::remove_all(detail::checkpoint_gen_dir(dir, *old), ec);  // best effort
   }
 }

@@ -12,6 +12,7 @@
 
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/io/replace_file.hpp>
 
 #include <charconv>
 #include <cstddef>
@@ -38,7 +39,8 @@ struct csv_table {
   std::size_t rows() const noexcept { return columns.empty() ? 0 : columns.front().size(); }
 };
 
-/// Writes the table to path.
+/// Writes the table to path (through a temporary: on failure the old file
+/// stays; see replace_file.hpp).
 inline void write_csv(const std::string& path, const csv_table& t) {
   detail::require(t.names.size() == t.columns.size(), "write_csv", "names.size()", t.names.size(),
                   "must equal columns.size()");
@@ -46,20 +48,18 @@ inline void write_csv(const std::string& path, const csv_table& t) {
   for (const auto& c : t.columns)
     detail::require(c.size() == rows, "write_csv", "column length", c.size(),
                     "must be the same for every column");
-  std::ofstream out(path);
-  if (!out) throw file_error("csv file '" + path + "': cannot open for writing");
-  for (std::size_t j = 0; j < t.names.size(); ++j) out << (j ? "," : "") << t.names[j];
-  out << '\n';
-  char buf[32];
-  for (std::size_t i = 0; i < rows; ++i) {
-    for (std::size_t j = 0; j < t.columns.size(); ++j) {
-      const auto res = std::to_chars(buf, buf + sizeof buf, t.columns[j][i], std::chars_format::general, 17);
-      out << (j ? "," : "") << std::string_view(buf, std::size_t(res.ptr - buf));
-    }
+  replace_file(path, "csv file", [&](std::ostream& out) {
+    for (std::size_t j = 0; j < t.names.size(); ++j) out << (j ? "," : "") << t.names[j];
     out << '\n';
-  }
-  out.flush();
-  if (!out) throw file_error("csv file '" + path + "': write failed (disk full?)");
+    char buf[32];
+    for (std::size_t i = 0; i < rows; ++i) {
+      for (std::size_t j = 0; j < t.columns.size(); ++j) {
+        const auto res = std::to_chars(buf, buf + sizeof buf, t.columns[j][i], std::chars_format::general, 17);
+        out << (j ? "," : "") << std::string_view(buf, std::size_t(res.ptr - buf));
+      }
+      out << '\n';
+    }
+  });
 }
 
 namespace detail {

@@ -21,6 +21,7 @@
 
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/io/replace_file.hpp>
 
 #include <bit>
 #include <cstdint>
@@ -209,7 +210,8 @@ npy_layout npy_layout_of(std::string_view prefix, std::uint64_t file_size, const
 
 }  // namespace detail
 
-/// Writes data (C order, product of shape elements) to path as .npy v1.0.
+/// Writes data (C order, product of shape elements) to path as .npy v1.0,
+/// through a temporary: on failure the old file stays (replace_file.hpp).
 template <class T>
 void write_npy(const std::string& path, const T* data, const std::vector<std::size_t>& shape) {
   std::string header = "{'descr': '";
@@ -224,16 +226,14 @@ void write_npy(const std::string& path, const T* data, const std::vector<std::si
   const std::size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
   header += '\n';
-  std::ofstream out(path, std::ios::binary);
-  if (!out) detail::npy_fail(path, "cannot open for writing");
-  const unsigned char magic[8] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0};
-  out.write(reinterpret_cast<const char*>(magic), 8);
-  const std::uint16_t len = std::uint16_t(header.size());
-  out.write(reinterpret_cast<const char*>(&len), 2);
-  out.write(header.data(), std::streamsize(header.size()));
-  out.write(reinterpret_cast<const char*>(data), std::streamsize(detail::npy_product(shape) * sizeof(T)));
-  out.flush();
-  if (!out) detail::npy_fail(path, "write failed (disk full?)");
+  replace_file(path, "npy file", [&](std::ostream& out) {
+    const unsigned char magic[8] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0};
+    out.write(reinterpret_cast<const char*>(magic), 8);
+    const std::uint16_t len = std::uint16_t(header.size());
+    out.write(reinterpret_cast<const char*>(&len), 2);
+    out.write(header.data(), std::streamsize(header.size()));
+    out.write(reinterpret_cast<const char*>(data), std::streamsize(detail::npy_product(shape) * sizeof(T)));
+  });
 }
 
 /// Overload for a std::vector (shape given, or 1-D by default).
