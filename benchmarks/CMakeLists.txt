@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(keeler_benchmarks kepler_drift.bench.cpp wisdom_holman.bench.cpp secular.bench.cpp
-                                 disk.bench.cpp bulirsch_stoer.bench.cpp)
+                                 disk.bench.cpp bulirsch_stoer.bench.cpp main.bench.cpp)
 target_include_directories(keeler_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(keeler_benchmarks PRIVATE keeler::keeler keeler_project_options
-                      benchmark::benchmark_main)
+                      benchmark::benchmark)

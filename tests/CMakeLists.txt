@@ -122,3 +122,17 @@ target_link_libraries(kepler_sweep PRIVATE keeler::keeler keeler_project_options
 target_include_directories(kepler_sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME kepler_sweep_1e6 COMMAND kepler_sweep --count 1000000)
 set_tests_properties(kepler_sweep_1e6 PROPERTIES TIMEOUT 600)
+
+# The hot loops vectorize for AVX2 (x86-64-v3) and for AVX-512 (x86-64-v4),
+# whatever this build's own -march: each loop marked "// vectorizes:" in
+# these headers must be in the compiler's vectorization report.
+foreach(march x86-64-v3 x86-64-v4)
+  add_test(NAME vectorize_${march}
+    COMMAND ${CMAKE_COMMAND} -D CXX=${CMAKE_CXX_COMPILER} -D MARCH=${march}
+            -D SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/vectorize/kernels.cpp
+            -D ROOT=${PROJECT_SOURCE_DIR}/include
+            -D "HEADERS=keeler/core/kepler_drift.hpp;keeler/forces/point_mass_gravity.hpp"
+            -D "INCLUDES=$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;>;${Boost_INCLUDE_DIRS}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/vectorize/check.cmake)
+  set_tests_properties(vectorize_${march} PROPERTIES LABELS build)
+endforeach()

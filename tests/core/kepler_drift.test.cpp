@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -79,9 +81,13 @@ TEST_CASE("polynomial sincos against the C library", "[kepler_drift][sincos]") {
   std::mt19937_64 rng(5);
   keeler_test::uniform_real wide(-1e5, 1e5), narrow(-pi / 4, pi / 4);
   double worst_abs = 0, worst_rel = 0;
+  int masks_differ = 0;  // the vector form (bit masks) against plain selects, bitwise
   for (int k = 0; k < 200000; ++k) {
     const double x = wide(rng);
     const auto sc = keeler::detail::polynomial_sincos(x);
+    const auto sp = keeler::detail::polynomial_sincos<false>(x);
+    masks_differ += std::bit_cast<std::uint64_t>(sc.s) != std::bit_cast<std::uint64_t>(sp.s) ||
+                    std::bit_cast<std::uint64_t>(sc.c) != std::bit_cast<std::uint64_t>(sp.c);
     const long double xl = x;
     worst_abs = std::max({worst_abs, double(std::abs(sc.s - std::sin(xl))),
                           double(std::abs(sc.c - std::cos(xl)))});
@@ -93,6 +99,7 @@ TEST_CASE("polynomial sincos against the C library", "[kepler_drift][sincos]") {
   INFO("worst abs error " << worst_abs / eps<double> << " eps, rel " << worst_rel / eps<double> << " eps");
   CHECK(worst_abs < 1.5 * eps<double>);
   CHECK(worst_rel < 2 * eps<double>);
+  CHECK(masks_differ == 0);
 }
 
 TEST_CASE("drift matches analytic mean-anomaly propagation for ellipses", "[kepler_drift]") {

@@ -58,6 +58,7 @@
 #pragma once
 
 #include <keeler/core/config.hpp>
+#include <keeler/core/detail/lane_select.hpp>
 #include <keeler/core/detail/polynomial_sincos.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
@@ -105,7 +106,7 @@ inline constexpr int elliptic_rescue_iterations = 3;
 /// returns false (state untouched) when the lane must go further. Branch-free
 /// apart from the final select, so that a loop over particles calling it
 /// vectorizes.
-template <int Iterations, class T>
+template <int Iterations, bool Masks = true, class T>
 [[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz,
                                                        T gm, T dt) {
   using std::sqrt, std::abs, std::nearbyint;
@@ -120,41 +121,52 @@ template <int Iterations, class T>
   // Moderate ellipses only: for e > 0.7 the f and g functions of this form
   // lose digits to cancellation near periapsis (g = ((r0/a) sin x +
   // es (1 - cos x))/n with es < 0), so such orbits go to the universal solver.
-  // (& rather than &&, and every select between values already computed:
-  // the loop must stay free of branches to vectorize under -ftrapping-math.)
+  // The lane goes on with the raw values whatever they are: a lane that is
+  // not such an ellipse computes NaN or garbage and is rejected by the final
+  // select. (& rather than &&, no select of a constant in place of a raw
+  // value, and every select between values already computed: GCC threads
+  // arithmetic into the arm of a select such as `elliptic ? alpha_raw : 1`,
+  // and under -ftrapping-math if-conversion may not speculate that
+  // arithmetic back out of the branch without AVX-512's masked operations,
+  // so with AVX2 the loop did not vectorize at all.)
   const bool elliptic = (alpha_raw > T(0)) & (gm > T(0)) &
                         (ec_raw * ec_raw + es_raw * es_raw < T(0.49));
-  const T alpha = elliptic ? alpha_raw : T(1);
-  const T ec = elliptic ? ec_raw : T(0);
-  const T es = elliptic ? es_raw : T(0);
-  const T sqrt_gm_alpha = sqrt((elliptic ? gm : T(1)) * alpha);
+  const T alpha = alpha_raw, ec = ec_raw, es = es_raw;
+  const T sqrt_gm_alpha = sqrt(gm * alpha);
   const T n = alpha * sqrt_gm_alpha;  // mean motion
   const T dm_raw = n * dt;
   const T dm = dm_raw - two_pi * nearbyint(dm_raw * (T(1) / two_pi));
   // Start from the root of the cubic Taylor model of F about x = 0,
   // (1 - ec) x + es x^2/2 + ec x^3/6 = dM, by fixed-point steps from
   // x1 = dM / (1 - ec); its error is ~ e x^4 / 24 (~1e-5 for the paper's dust
-  // and planetesimals: e ~ 0.1, dM ~ 0.25), clipped to |x - dM| <= 1.5 (the
-  // root has |x - dM| <= 2 e < 1.4).
+  // and planetesimals: e ~ 0.1, dM ~ 0.25). Where that start is not finite
+  // or lies more than 1.5 from dM (the root has |x - dM| <= 2 e < 1.4), the
+  // lane starts from dM itself, a value already computed (see above: a
+  // clip computed for that arm alone is what GCC sinks into a branch).
   const T d1 = T(1) - ec;  // > 0.3 for e < 0.7
   const T x1 = dm / d1;
   const T x2 = dm / (d1 + T(0.5) * es * x1);
   const T x3 = dm / (d1 + x2 * (T(0.5) * es + (T(1) / T(6)) * ec * x2));
-  const T x_lo = dm - T(1.5), x_hi = dm + T(1.5);
   const bool x3_ok = (x3 == x3) & (abs(x3 - dm) <= T(1.5));  // finite and near
-  T xe = x3_ok ? x3 : (x1 < x_lo ? x_lo : x1 > x_hi ? x_hi : x1);
+  T xe = lane_select<Masks>(x3_ok, x3, dm);
   for (int it = 0; it < Iterations; ++it) {
-    const auto sc = polynomial_sincos(xe);
+    const auto sc = polynomial_sincos<Masks>(xe);
     const T F = xe - ec * sc.s + es * (T(1) - sc.c) - dm;
     const T F1 = T(1) - ec * sc.c + es * sc.s;
     const T F2 = ec * sc.s + es * sc.c;
     // Halley: x -= 2 F F1 / (2 F1^2 - F F2).
     xe -= T(2) * F * F1 / (T(2) * F1 * F1 - F * F2);
   }
-  auto sc = polynomial_sincos(xe);
+  auto sc = polynomial_sincos<Masks>(xe);
   // sin x and cos x with no cancellation in 1 - cos x and x - sin x for small x.
-  const T omc_small = sc.s * sc.s / (T(1) + abs(sc.c)), omc_large = T(1) - sc.c;
-  const T one_minus_c0 = sc.c > T(0) ? omc_small : omc_large;
+  // 1 - cos x as s^2 / (1 + |c|) + (|c| - c): for c > 0 the first term
+  // alone, free of the cancellation in 1 - c; for c <= 0 it is 1 - |c| and
+  // the sum 1 + |c|, of positive terms. One formula for both, not a select
+  // between two: GCC sinks a value used by one arm of a select into a
+  // branch, and under -ftrapping-math only AVX-512 masking if-converts it
+  // back (with AVX2 the loop did not vectorize).
+  const T abs_c = abs(sc.c);
+  const T one_minus_c0 = sc.s * sc.s / (T(1) + abs_c) + (abs_c - sc.c);
   const T F = xe - ec * sc.s + es * one_minus_c0 - dm;
   const T F1 = T(1) - ec * sc.c + es * sc.s;  // = r / a > 0
   // Final Newton correction, applied with sin/cos rotated to first order;
@@ -176,8 +188,10 @@ template <int Iterations, class T>
   const bool ok = elliptic & converged;
   const T nx = f * x + g * vx, ny = f * y + g * vy, nz = f * z + g * vz;
   const T nvx = fdot * x + gdot * vx, nvy = fdot * y + gdot * vy, nvz = fdot * z + gdot * vz;
-  x = ok ? nx : x, y = ok ? ny : y, z = ok ? nz : z;
-  vx = ok ? nvx : vx, vy = ok ? nvy : vy, vz = ok ? nvz : vz;
+  // lane_select, not ?: (lane_select.hpp: a conditional store here kept the
+  // loop scalar with AVX2).
+  x = lane_select<Masks>(ok, nx, x), y = lane_select<Masks>(ok, ny, y), z = lane_select<Masks>(ok, nz, z);
+  vx = lane_select<Masks>(ok, nvx, vx), vy = lane_select<Masks>(ok, nvy, vy), vz = lane_select<Masks>(ok, nvz, vz);
   return ok;
 }
 
@@ -386,11 +400,12 @@ template <class T>
   // The lane kernel rejects every invalid input (NaN and infinity fail its
   // comparisons, GM <= 0 and r = 0 fail its ellipse test), so the checks that
   // name the bad value run only on the way to the universal solver.
-  if (detail::drift_elliptic_lane<detail::elliptic_fast_iterations>(r.x(), r.y(), r.z(), v.x(),
-                                                                    v.y(), v.z(), GM, dt))
+  // (Masks = false: plain selects, cheaper in scalar code, the same values.)
+  if (detail::drift_elliptic_lane<detail::elliptic_fast_iterations, false>(r.x(), r.y(), r.z(), v.x(),
+                                                                           v.y(), v.z(), GM, dt))
     return {};
-  if (detail::drift_elliptic_lane<detail::elliptic_rescue_iterations>(r.x(), r.y(), r.z(), v.x(),
-                                                                      v.y(), v.z(), GM, dt))
+  if (detail::drift_elliptic_lane<detail::elliptic_rescue_iterations, false>(r.x(), r.y(), r.z(), v.x(),
+                                                                             v.y(), v.z(), GM, dt))
     return {};
   detail::check_drift_args("kepler_drift", dt, GM);
   detail::check_state("kepler_drift", r, v);
@@ -439,7 +454,7 @@ void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restric
                  T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
                  unsigned char* __restrict ok) {
 KEELER_IVDEP
-  for (std::size_t k = 0; k < Lanes; ++k)
+  for (std::size_t k = 0; k < Lanes; ++k)  // vectorizes: drift lanes (tests/vectorize)
     ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt);
 }
 

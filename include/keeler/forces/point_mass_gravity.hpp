@@ -90,7 +90,7 @@ template <std::size_t B, bool Assign, class T, class Central>
 void point_mass_pass(std::size_t n, const T* __restrict x, const T* __restrict y, const T* __restrict z,
                      T* __restrict ax, T* __restrict ay, T* __restrict az, const T (&bx)[4], const T (&by)[4],
                      const T (&bz)[4], const T (&gm)[4], Central central, T cx, T cy, T cz) {
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {  // vectorizes: kick (tests/vectorize)
     T sx = -cx, sy = -cy, sz = -cz;
     for (std::size_t b = 0; b < B; ++b) add_point_mass(x[i], y[i], z[i], bx[b], by[b], bz[b], gm[b], sx, sy, sz);
     if constexpr (Central::active) add_central(x[i], y[i], z[i], T(central(i)), sx, sy, sz);

@@ -17,6 +17,8 @@
 
 #include <keeler/core/config.hpp>
 
+#include <keeler/core/detail/lane_select.hpp>
+
 #include <cmath>
 
 KEELER_NAMESPACE_BEGIN
@@ -27,7 +29,7 @@ struct sin_cos {
   T s, c;
 };
 
-template <class T>
+template <bool Masks = true, class T>
 [[gnu::always_inline]] inline sin_cos<T> polynomial_sincos(T x) {
   constexpr T two_over_pi = T(0.63661977236758134307553505349006L);
   constexpr T pio2_hi = T(1.5707963267341256);         // 33 bits of pi/2
@@ -59,11 +61,16 @@ template <class T>
   const T cos_t = T(1) - t2 * pc;
   // Quadrant q mod 4 in floating point (exact for |q| < 2^52); nearbyint
   // rather than floor, which GCC does not vectorize under -ftrapping-math.
-  const T q4 = q - T(4) * std::nearbyint(q * T(0.25));  // in {-2, ..., 2}
-  const T quad = q4 < T(0) ? q4 + T(4) : q4;
-  const T s = quad == T(0) ? sin_t : quad == T(1) ? cos_t : quad == T(2) ? -sin_t : -cos_t;
-  const T c = quad == T(0) ? cos_t : quad == T(1) ? -sin_t : quad == T(2) ? -cos_t : sin_t;
-  return {s, c};
+  // Quadrant q4 (q mod 4 in {-2, ..., 2}; -1 is quadrant 3, +-2 quadrant 2):
+  // odd quadrants swap sin and cos, and signs flip for s in quadrants 2, 3
+  // and for c in 1, 2; by lane_select (see lane_select.hpp: with plain
+  // selects, the drift's loop did not vectorize with AVX2).
+  const T q4 = q - T(4) * std::nearbyint(q * T(0.25));
+  const bool swap = (q4 == T(1)) | (q4 == T(-1));
+  const bool neg_s = (q4 < T(0)) | (q4 > T(1.5));
+  const bool neg_c = (q4 > T(0.5)) | (q4 < T(-1.5));
+  return {lane_negate_if<Masks>(neg_s, lane_select<Masks>(swap, cos_t, sin_t)),
+          lane_negate_if<Masks>(neg_c, lane_select<Masks>(swap, sin_t, cos_t))};
 }
 
 }  // namespace detail

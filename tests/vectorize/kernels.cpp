@@ -1,0 +1,16 @@
+// The hot loops a user's build must vectorize: the batched Kepler drift and
+// the Wisdom-Holman kick, instantiated as the map instantiates them.
+// tests/vectorize/check.cmake compiles this with the compiler's
+// vectorization report and finds each loop marked "vectorizes:" in the
+// headers among the loops reported vectorized.
+#include <keeler/keeler.hpp>
+
+keeler::batch_drift_result drift(keeler::particle_batch<double>& b, double dt, double gm) {
+  return keeler::kepler_drift(b, dt, gm);
+}
+
+void kepler_map(keeler::particle_batch<double>& b) {
+  const keeler::massive_body<> planet{0.0377, {{109, 0, 0}, {0, 0.96, 0}}};
+  keeler::wisdom_holman wh(keeler::fixed_orbit_planets<>(90.8, {planet}), {.dt = 41.0});
+  wh.integrate(b, 0.0, 410.0);
+}
