@@ -30,6 +30,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -175,9 +176,10 @@ inline keeler::hill_or_distance_removal<> parents_removal(const settings& s) {
 
 /// Step 1 with checkpoints in dir (keeler/integrate/ensemble.hpp): a call
 /// finds the last checkpoint and goes on from there; max_chunks limits the
-/// chunks this call computes (for tests: an interrupted run).
+/// chunks this call computes (for tests: an interrupted run); progress
+/// prints a line about every 10% of the run with an estimate of the time left.
 inline step1_result run_step1(const model& m, const settings& s, const fs::path& dir,
-                              std::size_t max_chunks = std::size_t(-1)) {
+                              std::size_t max_chunks = std::size_t(-1), bool progress = false) {
   // A chunk of whole steps (10^6 yr is 24350 steps of 15000 d exactly).
   const double chunk = std::max(1.0, std::round(s.chunk / s.dt)) * s.dt;
   keeler::wisdom_holman wh(planet_system(m, s), {.dt = s.dt, .threads = s.threads}, keeler::no_force{},
@@ -190,7 +192,14 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
       {.dir = dir / "step1",
        .chunk = chunk,
        .fingerprint = {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)},
-       .max_chunks = max_chunks});
+       .max_chunks = max_chunks,
+       .on_chunk = [&](const keeler::chunk_report<>& c) {
+         // A line about every 10% of the run (and at its end): time, survivors, ETA.
+         const std::uint64_t every = std::max<std::uint64_t>(1, c.chunks_total / 10);
+         if (progress && (c.chunks_done % every == 0 || c.chunks_done == c.chunks_total))
+           std::printf("  Step 1: %.3g of %.3g yr, %zu parents left, %.1f s, about %.1f s to go\n", c.t, s.t_age,
+                       c.particles, c.seconds, c.seconds_left);
+       }});
   step1_result r;
   r.survivors = run.particles;
   r.planet = wh.system().planet(0).heliocentric;

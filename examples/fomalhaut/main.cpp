@@ -163,7 +163,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
             << (s.use_table_e_pl ? " (Table 1)" : " (eq. ll rule)") << "\n";
   // Step 1.
   auto t0 = std::chrono::steady_clock::now();
-  const auto s1 = run_step1(m, s, dir);
+  const auto s1 = run_step1(m, s, dir, std::size_t(-1), /*progress=*/true);
   r.t_step1 = seconds_since(t0);
   r.survivors = s1.survivors.size();
   write_batch(dir / "parents.npy", s1.survivors);

@@ -73,6 +73,39 @@ TEST_CASE("a checkpointed Wisdom-Holman run resumed after interruptions is bitwi
                     "run_checkpointed: plan.chunk = 0 must be > 0 (yr)");
 }
 
+TEST_CASE("progress is reported after each committed chunk, counting chunks read back", "[ensemble]") {
+  const auto start = anchors::particles(100, 5);
+  const keeler::nbody_planets<> planet(anchors::gm_star(), {{10 * anchors::gm_planet(), anchors::planet()}});
+  const double dt = 15000 * keeler::constants::day;
+  std::vector<keeler::chunk_report<>> seen;
+  const auto dir = fresh("progress");
+  auto run = [&](std::size_t max_chunks) {
+    keeler::wisdom_holman wh(planet, {.dt = dt}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+    return keeler::run_checkpointed(wh, start, 0.0, 460 * dt,
+                                    {.dir = dir, .chunk = 100 * dt, .max_chunks = max_chunks,
+                                     .on_chunk = [&](const keeler::chunk_report<>& r) {
+                                       // Called once the chunk is on the disk: a reader finds it.
+                                       CHECK(keeler::read_checkpoint(dir)->at("chunks").data.at(0) == double(r.chunks_done));
+                                       seen.push_back(r);
+                                     }});
+  };
+  run(2);
+  const auto rest = run(std::size_t(-1));  // resumed: chunks 3 to 5
+  REQUIRE(seen.size() == 5);
+  for (std::size_t k = 0; k < 5; ++k) {
+    CHECK(seen[k].chunks_done == k + 1);
+    CHECK(seen[k].chunks_total == 5);
+    CHECK(seen[k].t == Approx(std::min(460.0, 100.0 * double(k + 1)) * dt).epsilon(1e-15));
+    CHECK(seen[k].seconds >= 0);
+    CHECK(seen[k].seconds_left >= 0);
+    if (k > 0) CHECK(seen[k].particles <= seen[k - 1].particles);
+  }
+  CHECK(seen.back().particles == rest.particles.size());
+  // The estimate: this call's mean time per chunk times the chunks left.
+  CHECK(seen[1].seconds_left == Approx(seen[1].seconds / 2 * 3));
+  CHECK(seen.back().seconds_left == 0);
+}
+
 TEST_CASE("the same driver runs Bulirsch-Stoer, and an observer sees each chunk's times once", "[ensemble]") {
   // Grains of two beta over 3000 yr in chunks of 1000 yr, interrupted after
   // the first chunk: bitwise the uninterrupted run. The observer, every 500

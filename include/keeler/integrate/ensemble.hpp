@@ -36,8 +36,10 @@
 #include <algorithm>
 #include <cmath>
 #include <concepts>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -62,6 +64,17 @@ concept integrator = requires(I& i, particle_batch<typename I::scalar_type>& b, 
   { i.fingerprint() } -> std::same_as<std::vector<double>>;
 };
 
+/// What a checkpointed run reports after each committed chunk.
+template <class T = double>
+struct chunk_report {
+  std::uint64_t chunks_done = 0;   ///< of the whole run, including chunks read from the checkpoint
+  std::uint64_t chunks_total = 0;
+  T t = T(0);                      ///< the time reached
+  std::size_t particles = 0;       ///< left at t
+  double seconds = 0;              ///< wall time of this call so far
+  double seconds_left = 0;         ///< estimate: this call's mean time per chunk times the chunks left
+};
+
 /// Where and how a checkpointed run keeps its work.
 template <class T = double>
 struct checkpoint_plan {
@@ -69,6 +82,9 @@ struct checkpoint_plan {
   T chunk = T(0);                    ///< years per chunk, > 0
   std::vector<double> fingerprint{}; ///< the caller's part of the run's fingerprint
   std::size_t max_chunks = std::numeric_limits<std::size_t>::max();  ///< chunks this call may compute
+  /// Called after each chunk is committed to the disk (progress, an ETA);
+  /// empty: nothing is called.
+  std::function<void(const chunk_report<T>&)> on_chunk{};
 };
 
 /// Where a checkpointed run stands.
@@ -155,6 +171,7 @@ checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>
     run.particles = start;
   }
   run.t = chunk_end(done);
+  const auto wall0 = std::chrono::steady_clock::now();
   while (done < chunks && run.chunks_run < plan.max_chunks) {
     const T a = chunk_end(done), b = chunk_end(done + 1);
     const std::size_t before = integ.removals().size();
@@ -188,6 +205,13 @@ checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>
       }
     }
     write_checkpoint(plan.dir, c);
+    if (plan.on_chunk) {
+      chunk_report<T> rep;
+      rep.chunks_done = done, rep.chunks_total = chunks, rep.t = run.t, rep.particles = run.particles.size();
+      rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      rep.seconds_left = rep.seconds / double(run.chunks_run) * double(chunks - done);
+      plan.on_chunk(rep);
+    }
   }
   run.finished = done >= chunks;
   return run;
