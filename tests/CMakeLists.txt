@@ -35,6 +35,7 @@ add_executable(keeler_tests
   disk/optical_depth.test.cpp
   io/npy.test.cpp
   io/csv.test.cpp
+  io/replace_file.test.cpp
   io/checkpoint.test.cpp
   keeler.test.cpp
   examples/fomalhaut.test.cpp)
