@@ -16,6 +16,7 @@ option(KEELER_BUILD_FUZZERS    "Build the libFuzzer drivers (Clang)"       OFF)
 option(KEELER_INSTALL          "Generate install and export rules"         ${KEELER_TOP_LEVEL})
 option(KEELER_NATIVE "Compile tests, examples and benchmarks with -O3 -march=native" ON)
 option(KEELER_WERROR "Treat warnings in keeler's own tests, examples and benchmarks as errors" OFF)
+option(KEELER_WITH_MPI "Build the MPI layer's tests, examples and benchmarks (keeler/parallel/mpi.hpp) if MPI is found" ON)
 set(KEELER_MARCH "" CACHE STRING "-march for keeler's own programs instead of native (e.g. x86-64-v3)")
 
 include(GNUInstallDirs)
@@ -29,6 +30,22 @@ target_include_directories(keeler INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(keeler INTERFACE Eigen3::Eigen Boost::headers)
+
+# The optional MPI layer: keeler/parallel/mpi.hpp, header-only like the rest,
+# needs only MPI's C bindings (programs that include it link MPI::MPI_CXX, or
+# keeler::mpi in this build tree). Off when MPI is absent.
+if(KEELER_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    add_library(keeler_mpi INTERFACE)
+    add_library(keeler::mpi ALIAS keeler_mpi)
+    target_link_libraries(keeler_mpi INTERFACE keeler MPI::MPI_CXX)
+    message(STATUS "keeler: MPI layer on (MPI ${MPI_CXX_VERSION}, ${MPIEXEC_EXECUTABLE})")
+  else()
+    set(KEELER_WITH_MPI OFF)
+    message(STATUS "keeler: MPI not found, the MPI layer's tests and examples are not built")
+  endif()
+endif()
 
 # Flags for our own programs only; the exported target imposes none of them.
 add_library(keeler_project_options INTERFACE)

@@ -22,3 +22,28 @@ if(KEELER_BUILD_TESTS)
             ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
   set_tests_properties(example_fomalhaut_command_line PROPERTIES TIMEOUT 600)
 endif()
+
+# The survey example (examples/survey): a grid of models from a TOML config
+# (toml++ and CLI11, header-only Debian packages); survey_mpi shares the
+# models out to MPI ranks.
+find_path(KEELER_TOMLPP_INCLUDE toml++/toml.h)
+find_path(KEELER_CLI11_INCLUDE CLI/CLI.hpp)
+if(KEELER_TOMLPP_INCLUDE AND KEELER_CLI11_INCLUDE)
+  add_executable(survey survey/main.cpp)
+  target_include_directories(survey SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE} ${KEELER_CLI11_INCLUDE})
+  target_link_libraries(survey PRIVATE keeler::keeler keeler_project_options)
+  if(KEELER_WITH_MPI)
+    add_executable(survey_mpi survey/main.cpp)
+    target_compile_definitions(survey_mpi PRIVATE KEELER_SURVEY_MPI)
+    target_include_directories(survey_mpi SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE} ${KEELER_CLI11_INCLUDE})
+    target_link_libraries(survey_mpi PRIVATE keeler::mpi keeler_project_options)
+    if(KEELER_BUILD_TESTS)  # tests/mpi/run.sh: the survey on 1, 2, 3 ranks against one process
+      add_test(NAME mpi_survey
+        COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/run.sh survey ${MPIEXEC_EXECUTABLE}
+                $<TARGET_FILE:survey_mpi> ${CMAKE_CURRENT_SOURCE_DIR}/survey ${CMAKE_CURRENT_BINARY_DIR}/mpi_work/survey)
+      set_tests_properties(mpi_survey PROPERTIES TIMEOUT 900 LABELS mpi RUN_SERIAL TRUE)
+    endif()
+  endif()
+else()
+  message(STATUS "keeler: toml++ or CLI11 not found, the survey example is not built")
+endif()

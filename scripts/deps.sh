@@ -5,7 +5,7 @@
 # `deps.sh clang` adds Clang 16 and its runtimes (sanitizers, libFuzzer) for CI.
 set -euo pipefail
 packages=(g++ make cmake pkg-config libeigen3-dev libboost-dev libboost-math-dev catch2
-          libbenchmark-dev python3-numpy)
+          libbenchmark-dev python3-numpy libtomlplusplus-dev libcli11-dev libopenmpi-dev openmpi-bin)
 if [ "${1:-}" = plots ]; then packages+=(python3-matplotlib); fi
 if [ "${1:-}" = clang ]; then packages+=(clang-16 libclang-rt-16-dev); fi
 missing=()

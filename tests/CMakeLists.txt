@@ -50,6 +50,9 @@ catch_discover_tests(keeler_tests)
 # Every public header compiles on its own: one translation unit per header.
 file(GLOB_RECURSE keeler_public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/keeler/*.hpp)
+if(NOT KEELER_WITH_MPI)
+  list(REMOVE_ITEM keeler_public_headers keeler/parallel/mpi.hpp)
+endif()
 set(standalone_sources "")
 foreach(h IN LISTS keeler_public_headers)
   string(MAKE_C_IDENTIFIER "${h}" id)
@@ -59,7 +62,7 @@ foreach(h IN LISTS keeler_public_headers)
   list(APPEND standalone_sources ${src})
 endforeach()
 add_library(keeler_standalone_headers OBJECT ${standalone_sources})
-target_link_libraries(keeler_standalone_headers PRIVATE keeler::keeler)
+target_link_libraries(keeler_standalone_headers PRIVATE keeler::keeler $<$<BOOL:${KEELER_WITH_MPI}>:MPI::MPI_CXX>)
 target_compile_options(keeler_standalone_headers PRIVATE -Wall -Wextra -Wpedantic -Werror)
 
 # The three ways an outside project consumes keeler (find_package after
@@ -137,3 +140,15 @@ foreach(march x86-64-v3 x86-64-v4)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/vectorize/check.cmake)
   set_tests_properties(vectorize_${march} PROPERTIES LABELS build)
 endforeach()
+
+# The MPI layer (keeler/parallel/mpi.hpp): one ensemble and one survey under
+# mpirun -np 1, 2 and 3 against one process, byte for byte; a job killed
+# mid-run and restarted on another number of ranks (tests/mpi/run.sh).
+if(KEELER_WITH_MPI)
+  add_executable(mpi_ensemble mpi/mpi_ensemble.cpp)
+  target_link_libraries(mpi_ensemble PRIVATE keeler::mpi keeler_project_options)
+  add_test(NAME mpi_ensemble
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run.sh ensemble ${MPIEXEC_EXECUTABLE}
+            $<TARGET_FILE:mpi_ensemble> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work/ensemble)
+  set_tests_properties(mpi_ensemble PROPERTIES TIMEOUT 900 LABELS mpi RUN_SERIAL TRUE)
+endif()

@@ -127,6 +127,93 @@ inline std::vector<removal_record<double>> removals_from_rows(const npy_array<do
 
 }  // namespace detail
 
+namespace detail {
+
+/// A run's fingerprint: the integrator's own, the span, the chunk, the
+/// starting particle count and the caller's part.
+template <class I>
+std::vector<double> run_fingerprint(I& integ, std::size_t particles, double t0, double t1,
+                                    const checkpoint_plan<double>& plan) {
+  std::vector<double> fp = integ.fingerprint();
+  for (double v : {t0, t1, plan.chunk, double(particles)}) fp.push_back(v);
+  fp.insert(fp.end(), plan.fingerprint.begin(), plan.fingerprint.end());
+  return fp;
+}
+
+/// [t0, t1] cut into chunks of plan.chunk years, the last one shorter.
+struct chunk_schedule {
+  double t0 = 0, t1 = 0, chunk = 0, dir = 1;
+  std::uint64_t chunks = 0;
+
+  chunk_schedule(const char* where, double t0_, double t1_, double chunk_) : t0(t0_), t1(t1_), chunk(chunk_) {
+    require_finite(where, "t0", t0);
+    require_finite(where, "t1", t1);
+    require_finite(where, "plan.chunk", chunk);
+    require(chunk > 0.0, where, "plan.chunk", chunk, "must be > 0 (yr)");
+    dir = t1 >= t0 ? 1.0 : -1.0;
+    chunks = std::uint64_t(std::max(0.0, std::ceil(std::abs(t1 - t0) / chunk - 1e-9)));
+  }
+  /// The time at the end of chunk k (t0 for k = 0).
+  double end(std::uint64_t k) const { return k >= chunks ? t1 : t0 + dir * double(k) * chunk; }
+};
+
+/// The planets an integrator carries (nbody_planets), as rows (gm, x, y, z, vx, vy, vz).
+template <class S>
+npy_array<double> planet_rows(const S& sys) {
+  npy_array<double> p;
+  p.shape = {sys.planets(), 7};
+  for (std::size_t j = 0; j < sys.planets(); ++j) {
+    const auto& q = sys.planet(j);
+    for (double v : {q.gm, q.heliocentric.r.x(), q.heliocentric.r.y(), q.heliocentric.r.z(), q.heliocentric.v.x(),
+                     q.heliocentric.v.y(), q.heliocentric.v.z()})
+      p.data.push_back(v);
+  }
+  return p;
+}
+
+/// Puts the planets of planet_rows back into integ's system at time t.
+template <class I>
+void restore_planets(I& integ, const npy_array<double>& b, double t) {
+  using S = typename I::system_type;
+  std::vector<massive_body<double>> p;
+  for (std::size_t i = 0; i < b.shape.at(0); ++i) {
+    const double* r = &b.data[i * 7];
+    p.push_back({r[0], {{r[1], r[2], r[3]}, {r[4], r[5], r[6]}}});
+  }
+  integ.reset_system(S(integ.system().gm_star(), std::move(p), t));
+}
+
+inline void require_same_run(const std::vector<double>& stored, const std::vector<double>& fp,
+                             const std::filesystem::path& dir, const char* where) {
+  if (stored != fp)
+    throw invalid_input(std::string(where) + ": the checkpoint in '" + dir.string() +
+                        "' belongs to a run with other settings (integrator, options, masses, span, chunk, "
+                        "particles or the caller's fingerprint): remove it or use another directory");
+}
+
+/// The observer's times in chunk (a, b] (and a itself in the first chunk),
+/// as an observer handing each snapshot to f.
+template <class Observer, class F>
+auto chunk_share(Observer& obs, double a, double b, bool first, F f) {
+  auto share = observe_at(std::vector<double>{}, std::move(f));
+  for (const double t : obs.times(a, b))
+    if (first || t != a) share.at.push_back(t);
+  return share;
+}
+
+/// What on_chunk is told after chunk `done` of s, this call having run `ran`
+/// of them since wall0.
+inline chunk_report<double> make_report(const chunk_schedule& s, std::uint64_t done, std::size_t ran,
+                                        std::size_t particles, std::chrono::steady_clock::time_point wall0) {
+  chunk_report<double> rep;
+  rep.chunks_done = done, rep.chunks_total = s.chunks, rep.t = s.end(done), rep.particles = particles;
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  rep.seconds_left = rep.seconds / double(ran) * double(s.chunks - done);
+  return rep;
+}
+
+}  // namespace detail
+
 /// Runs integ from t0 to t1 in checkpointed chunks (see the header),
 /// resuming from plan.dir's checkpoint if there is one.
 template <integrator I, class Observer = no_observer>
@@ -134,55 +221,32 @@ template <integrator I, class Observer = no_observer>
 checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>& start, double t0, double t1,
                                           const checkpoint_plan<double>& plan, Observer&& obs = Observer{}) {
   using T = double;
-  using S = typename I::system_type;
-  constexpr bool carries_planets = is_nbody_planets_v<S>;
+  constexpr bool carries_planets = is_nbody_planets_v<typename I::system_type>;
   constexpr const char* where = "run_checkpointed";
-  detail::require_finite(where, "t0", t0);
-  detail::require_finite(where, "t1", t1);
-  detail::require_finite(where, "plan.chunk", plan.chunk);
-  detail::require(plan.chunk > T(0), where, "plan.chunk", plan.chunk, "must be > 0 (yr)");
-  std::vector<double> fp = integ.fingerprint();
-  for (double v : {t0, t1, plan.chunk, double(start.size())}) fp.push_back(v);
-  fp.insert(fp.end(), plan.fingerprint.begin(), plan.fingerprint.end());
-  const T dir = t1 >= t0 ? T(1) : T(-1);
-  const auto chunks = std::uint64_t(std::max(T(0), std::ceil(std::abs(t1 - t0) / plan.chunk - T(1e-9))));
-  auto chunk_end = [&](std::uint64_t k) { return k >= chunks ? t1 : t0 + dir * T(k) * plan.chunk; };
+  const detail::chunk_schedule sched(where, t0, t1, plan.chunk);
+  const std::vector<double> fp = detail::run_fingerprint(integ, start.size(), t0, t1, plan);
 
   checkpointed_run<T> run;
   std::uint64_t done = 0;
   if (const auto c = read_checkpoint(plan.dir)) {
-    if (c->at("fingerprint").data != fp)
-      throw invalid_input(std::string(where) + ": the checkpoint in '" + plan.dir.string() +
-                          "' belongs to a run with other settings (integrator, options, masses, span, chunk, "
-                          "particles or the caller's fingerprint): remove it or use another directory");
+    detail::require_same_run(c->at("fingerprint").data, fp, plan.dir, where);
     done = std::uint64_t(c->at("chunks").data.at(0));
     run.particles = batch_from_rows<T>(c->at("particles"));
     run.removals = detail::removals_from_rows(c->at("removals"));
-    if constexpr (carries_planets) {
-      const auto& b = c->at("planets");
-      std::vector<massive_body<T>> p;
-      for (std::size_t i = 0; i < b.shape.at(0); ++i) {
-        const double* r = &b.data[i * 7];
-        p.push_back({r[0], {{r[1], r[2], r[3]}, {r[4], r[5], r[6]}}});
-      }
-      integ.reset_system(S(integ.system().gm_star(), std::move(p), chunk_end(done)));
-    }
+    if constexpr (carries_planets) detail::restore_planets(integ, c->at("planets"), sched.end(done));
   } else {
     run.particles = start;
   }
-  run.t = chunk_end(done);
+  run.t = sched.end(done);
   const auto wall0 = std::chrono::steady_clock::now();
-  while (done < chunks && run.chunks_run < plan.max_chunks) {
-    const T a = chunk_end(done), b = chunk_end(done + 1);
+  while (done < sched.chunks && run.chunks_run < plan.max_chunks) {
+    const T a = sched.end(done), b = sched.end(done + 1);
     const std::size_t before = integ.removals().size();
     if constexpr (std::is_same_v<std::remove_cvref_t<Observer>, no_observer>) {
       integ.integrate(run.particles, a, b);
     } else {
-      // This chunk's share of the observer's times.
-      auto share = observe_at(std::vector<T>{}, [&](T t, const particle_batch<T>& p) { obs(t, p); });
-      for (const T t : obs.times(a, b))
-        if (done == 0 || t != a) share.at.push_back(t);
-      integ.integrate(run.particles, a, b, share);
+      integ.integrate(run.particles, a, b,
+                      detail::chunk_share(obs, a, b, done == 0, [&](T t, const particle_batch<T>& p) { obs(t, p); }));
     }
     run.removals.insert(run.removals.end(), integ.removals().begin() + std::ptrdiff_t(before), integ.removals().end());
     ++done, ++run.chunks_run;
@@ -193,27 +257,11 @@ checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>
     c.arrays["chunks"] = {{1}, {double(done)}};
     c.arrays["particles"] = batch_rows(run.particles);
     c.arrays["removals"] = detail::removal_rows(run.removals);
-    if constexpr (carries_planets) {
-      auto& p = c.arrays["planets"];
-      const auto& sys = integ.system();
-      p.shape = {sys.planets(), 7};
-      for (std::size_t j = 0; j < sys.planets(); ++j) {
-        const auto& q = sys.planet(j);
-        for (double v : {q.gm, q.heliocentric.r.x(), q.heliocentric.r.y(), q.heliocentric.r.z(), q.heliocentric.v.x(),
-                         q.heliocentric.v.y(), q.heliocentric.v.z()})
-          p.data.push_back(v);
-      }
-    }
+    if constexpr (carries_planets) c.arrays["planets"] = detail::planet_rows(integ.system());
     write_checkpoint(plan.dir, c);
-    if (plan.on_chunk) {
-      chunk_report<T> rep;
-      rep.chunks_done = done, rep.chunks_total = chunks, rep.t = run.t, rep.particles = run.particles.size();
-      rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      rep.seconds_left = rep.seconds / double(run.chunks_run) * double(chunks - done);
-      plan.on_chunk(rep);
-    }
+    if (plan.on_chunk) plan.on_chunk(detail::make_report(sched, done, run.chunks_run, run.particles.size(), wall0));
   }
-  run.finished = done >= chunks;
+  run.finished = done >= sched.chunks;
   return run;
 }
 

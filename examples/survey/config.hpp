@@ -1,0 +1,128 @@
+// examples/survey/config.hpp — a TOML config file (toml++), read strictly:
+// every value the program reads is checked against its rule, and a key the
+// program does not know is an error, so a misspelt key is never silently
+// ignored. Every message names the file, the key and the rule:
+//   survey.toml: grid.planet_e = 1.2 must be in [0, 1)
+//   survey.toml: unknown key 'belt.partcles'
+//   survey.toml: run.t_end is missing (a number of years > 0)
+#pragma once
+
+#include <keeler/core/error.hpp>
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace survey {
+
+class config_file {
+ public:
+  explicit config_file(const std::filesystem::path& file) : file_(file) {
+    try {
+      root_ = toml::parse_file(file.string());
+    } catch (const toml::parse_error& e) {
+      std::ostringstream s;
+      s << file.string() << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+      throw keeler::invalid_input(s.str());
+    }
+  }
+
+  const std::filesystem::path& path() const { return file_; }
+
+  /// A number at key (dotted: "star.mass") in [lo, hi] (open at the ends
+  /// where said); missing: fallback, or an error if there is none.
+  double number(const std::string& key, double lo, double hi, const std::string& rule,
+                std::optional<double> fallback = std::nullopt, bool open_lo = false) {
+    const auto n = node(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(key + " is missing (" + rule + ")");
+    }
+    return check(key, scalar(key, n), lo, hi, rule, open_lo);
+  }
+
+  /// A whole number at key in [lo, hi].
+  std::uint64_t whole(const std::string& key, double lo, double hi, const std::string& rule,
+                      std::optional<double> fallback = std::nullopt) {
+    const double x = number(key, lo, hi, rule, fallback);
+    if (x != std::floor(x)) fail(key + " = " + show(x) + " must be a whole number (" + rule + ")");
+    return std::uint64_t(x);
+  }
+
+  /// A list of numbers at key (a single number is a list of one), each in
+  /// [lo, hi]; at least one.
+  std::vector<double> numbers(const std::string& key, double lo, double hi, const std::string& rule,
+                              bool open_lo = false) {
+    const auto n = node(key);
+    if (!n) fail(key + " is missing (a list of numbers: " + rule + ")");
+    std::vector<double> out;
+    if (const auto* a = n->as_array()) {
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const std::string k = key + "[" + std::to_string(i) + "]";
+        out.push_back(check(k, scalar(k, a->get(i)), lo, hi, rule, open_lo));
+      }
+      if (out.empty()) fail(key + " is an empty list (it needs at least one value: " + rule + ")");
+    } else {
+      out.push_back(check(key, scalar(key, n), lo, hi, rule, open_lo));
+    }
+    return out;
+  }
+
+  /// A true/false value at key.
+  bool flag(const std::string& key, bool fallback) {
+    const auto n = node(key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) fail(key + " must be true or false");
+    return *n->value<bool>();
+  }
+
+  /// Every key in the file the program read; any other is an error.
+  void reject_unknown() const { walk(root_, ""); }
+
+ private:
+  std::filesystem::path file_;
+  toml::table root_;
+  std::set<std::string> used_;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw keeler::invalid_input(file_.string() + ": " + what);
+  }
+  static std::string show(double x) {
+    std::ostringstream s;
+    s.precision(10);
+    s << x;
+    return s.str();
+  }
+  const toml::node* node(const std::string& key) {
+    used_.insert(key);
+    return root_.at_path(key).node();
+  }
+  double scalar(const std::string& key, const toml::node* n) const {
+    if (n && n->is_integer()) return double(*n->value<std::int64_t>());
+    if (n && n->is_floating_point()) return *n->value<double>();
+    fail(key + " must be a number");
+  }
+  double check(const std::string& key, double x, double lo, double hi, const std::string& rule, bool open_lo) const {
+    if (!std::isfinite(x) || x < lo || x > hi || (open_lo && x == lo)) fail(key + " = " + show(x) + " " + rule);
+    return x;
+  }
+  void walk(const toml::table& t, const std::string& prefix) const {
+    for (const auto& [k, v] : t) {
+      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (const auto* sub = v.as_table()) {
+        walk(*sub, key);
+      } else if (!used_.count(key)) {
+        fail("unknown key '" + key + "'");
+      }
+    }
+  }
+};
+
+}  // namespace survey
