@@ -4,6 +4,12 @@ target_link_libraries(kepler_orbit PRIVATE keeler::keeler keeler_project_options
 # The Fomalhaut example (Chiang et al. 2009, Steps 1-4): examples/fomalhaut.
 add_executable(fomalhaut fomalhaut/main.cpp)
 target_link_libraries(fomalhaut PRIVATE keeler::keeler keeler_project_options)
+# The same over MPI ranks (mpirun -np N fomalhaut_mpi ...): the same outputs.
+if(KEELER_WITH_MPI)
+  add_executable(fomalhaut_mpi fomalhaut/main.cpp)
+  target_compile_definitions(fomalhaut_mpi PRIVATE KEELER_FOMALHAUT_MPI)
+  target_link_libraries(fomalhaut_mpi PRIVATE keeler::mpi keeler_project_options)
+endif()
 
 # Small programs of DESIGN.md: one planet and a belt, a blow-out grain.
 add_executable(planet_belt planet_belt.cpp)
@@ -21,6 +27,12 @@ if(KEELER_BUILD_TESTS)
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/cli.sh $<TARGET_FILE:fomalhaut>
             ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
   set_tests_properties(example_fomalhaut_command_line PROPERTIES TIMEOUT 600)
+  if(KEELER_WITH_MPI)  # tests/mpi/run.sh: fomalhaut_mpi on 2 and 3 ranks against fomalhaut
+    add_test(NAME mpi_fomalhaut
+      COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/run.sh fomalhaut ${MPIEXEC_EXECUTABLE}
+              $<TARGET_FILE:fomalhaut_mpi> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work/fomalhaut)
+    set_tests_properties(mpi_fomalhaut PROPERTIES TIMEOUT 900 LABELS mpi RUN_SERIAL TRUE)
+  endif()
 endif()
 
 # The survey example (examples/survey): a grid of models from a TOML config
@@ -32,6 +44,12 @@ if(KEELER_TOMLPP_INCLUDE AND KEELER_CLI11_INCLUDE)
   add_executable(survey survey/main.cpp)
   target_include_directories(survey SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE} ${KEELER_CLI11_INCLUDE})
   target_link_libraries(survey PRIVATE keeler::keeler keeler_project_options)
+  if(KEELER_BUILD_TESTS)
+    add_test(NAME example_survey
+      COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/survey.sh $<TARGET_FILE:survey>
+              ${CMAKE_CURRENT_SOURCE_DIR}/survey ${CMAKE_CURRENT_BINARY_DIR}/survey_work)
+    set_tests_properties(example_survey PROPERTIES TIMEOUT 600)
+  endif()
   if(KEELER_WITH_MPI)
     add_executable(survey_mpi survey/main.cpp)
     target_compile_definitions(survey_mpi PRIVATE KEELER_SURVEY_MPI)

@@ -22,9 +22,17 @@
 // Step 2: t_col / 10) through keeler::run_checkpointed: a resumed run is
 // bitwise the same as an uninterrupted one and a long run never loses more
 // than the chunk in progress.
+//
+// Built as fomalhaut_mpi (KEELER_FOMALHAUT_MPI), Steps 1 and 2 run over the
+// ranks of mpirun (keeler::mpi::run_distributed, results on every rank),
+// Steps 3 and 4 on every rank, and rank 0 alone writes the files and
+// prints: its outputs are byte for byte those of one process.
 #pragma once
 
 #include <keeler/keeler.hpp>
+#ifdef KEELER_FOMALHAUT_MPI
+#include <keeler/parallel/mpi.hpp>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -140,12 +148,49 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
   return b;
 }
 
+// ---- one process or many ----------------------------------------------
+
+/// A chunked, checkpointed run from 0 to t1: in this process, or over the
+/// ranks of mpirun (fomalhaut_mpi) with the results on every rank.
+template <class Integrator>
+keeler::checkpointed_run<> run_chunks(Integrator& integ, const keeler::particle_batch<>& start, double t1,
+                                      const keeler::checkpoint_plan<>& plan) {
+#ifdef KEELER_FOMALHAUT_MPI
+  return keeler::mpi::run_distributed(integ, start, 0.0, t1, plan, MPI_COMM_WORLD, keeler::no_observer{},
+                                      keeler::mpi::results::everywhere);
+#else
+  return keeler::run_checkpointed(integ, start, 0.0, t1, plan);
+#endif
+}
+
+/// True on the process that writes the files and prints (rank 0).
+inline bool root() {
+#ifdef KEELER_FOMALHAUT_MPI
+  return keeler::mpi::rank() == 0;
+#else
+  return true;
+#endif
+}
+
+/// Runs f (writing a file, removing a directory) on rank 0 only; the other
+/// ranks wait for it, and if it throws every rank throws.
+template <class F>
+void on_root(F&& f) {
+#ifdef KEELER_FOMALHAUT_MPI
+  keeler::mpi::collectively(MPI_COMM_WORLD, [&] {
+    if (root()) f();
+  });
+#else
+  f();
+#endif
+}
+
 // ---- files -----------------------------------------------------------------
 
 /// Rows (id, x, y, z, vx, vy, vz, beta) in a .npy file (keeler::batch_rows).
 inline void write_batch(const fs::path& path, const keeler::particle_batch<>& b) {
   const auto rows = keeler::batch_rows(b);
-  keeler::write_npy(path.string(), rows.data, rows.shape);  // a failure or a crash leaves the old file
+  on_root([&] { keeler::write_npy(path.string(), rows.data, rows.shape); });  // a failure or a crash leaves the old file
 }
 
 inline keeler::particle_batch<> read_batch(const fs::path& path) {
@@ -187,8 +232,8 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
   // The run's own fingerprint has the integrator, dt, the masses, the span,
   // the chunk and N; the initial conditions' seed and the planet's orbit
   // are added here.
-  const auto run = keeler::run_checkpointed(
-      wh, parents_start(m, s), 0.0, s.t_age,
+  const auto run = run_chunks(
+      wh, parents_start(m, s), s.t_age,
       {.dir = dir / "step1",
        .chunk = chunk,
        .fingerprint = {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)},
@@ -232,7 +277,7 @@ inline keeler::particle_batch<> run_step2(const model& m, const settings& s, con
                             keeler::hill_or_distance(s.r_max_grains));
   std::vector<double> fp = {double(s.seed), double(parents.size()), s.eps};
   fp.insert(fp.end(), beta_list.begin(), beta_list.end());
-  const auto run = keeler::run_checkpointed(bs, grains, 0.0, s.t_col, {.dir = dir / "step2", .chunk = s.t_col / 10, .fingerprint = fp});
+  const auto run = run_chunks(bs, grains, s.t_col, {.dir = dir / "step2", .chunk = s.t_col / 10, .fingerprint = fp});
   if (removed) *removed = run.removals;
   return run.particles;
 }

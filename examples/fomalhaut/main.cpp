@@ -83,6 +83,9 @@ options parse(int argc, char** argv) {
       std::cout << "usage: fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]\n"
                    "                 [--threads N] [--particles N] [--t-age YR] [--t-col YR]\n"
                    "                 [--chunk YR] [--seed N] [--e-pl table|rule] [--hill-check end|step]\n";
+#ifdef KEELER_FOMALHAUT_MPI
+      MPI_Finalize();  // std::exit skips the session's destructor
+#endif
       std::exit(0);
     }
     if (k.rfind("--", 0) != 0 || i + 1 >= argc)
@@ -103,6 +106,9 @@ options parse(int argc, char** argv) {
     throw keeler::invalid_input("fomalhaut: --preset = " + o.preset + " must be paper or quick");
   }
   o.s.threads = std::max(1u, std::thread::hardware_concurrency());
+#ifdef KEELER_FOMALHAUT_MPI
+  o.s.threads = std::max(1u, o.s.threads / unsigned(keeler::mpi::size()));  // ranks x threads = cores (one node)
+#endif
   for (const auto& [k, v] : kv) {
     if (k == "--preset") continue;
     else if (k == "--models") o.masses = parse_list(v);
@@ -167,7 +173,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   r.t_step1 = seconds_since(t0);
   r.survivors = s1.survivors.size();
   write_batch(dir / "parents.npy", s1.survivors);
-  if (s1.chunks_run > 0) fs::remove_all(dir / "step2");  // new parents: earlier grains are stale
+  if (s1.chunks_run > 0) on_root([&] { fs::remove_all(dir / "step2"); });  // new parents: earlier grains are stale
   std::cout << "Step 1: " << r.survivors << " of " << s.particles << " parents stable after " << s1.t
             << " yr (" << fmt(r.t_step1, "%.1f") << " s" << (s1.chunks_run == 0 ? ", from checkpoint" : "")
             << ")\n";
@@ -219,7 +225,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     t.columns[betas.size() + 1].push_back(tau[i] / tau_peak);
     t.columns[betas.size() + 2].push_back(k05[i]);
   }
-  keeler::write_csv((dir / "profiles.csv").string(), t);
+  on_root([&] { keeler::write_csv((dir / "profiles.csv").string(), t); });
   return r;
 }
 
@@ -282,10 +288,14 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef KEELER_FOMALHAUT_MPI
+  keeler::mpi::session mpi(argc, argv);
+  if (!root()) std::cout.setstate(std::ios::failbit);  // rank 0 prints; the others' lines would repeat its
+#endif
   try {
     std::cout.setf(std::ios::unitbuf);  // progress lines appear at once, also in a log
     const options o = parse(argc, argv);
-    keeler::make_writable_directory(o.out, "fomalhaut: output directory");
+    on_root([&] { keeler::make_writable_directory(o.out, "fomalhaut: output directory"); });
     std::cout << "Fomalhaut (Chiang et al. 2009), preset " << o.preset << ": " << o.s.particles
               << " parents, t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col << " yr, " << o.s.threads
               << " threads, output in " << o.out.string() << "\n";
@@ -293,13 +303,15 @@ int main(int argc, char** argv) {
     for (double mass : o.masses)
       for (const auto& m : paper_models())
         if (m.m_pl_mj == mass) rs.push_back(run_model(m, o.s, o.out / fmt(mass, "M%g")));
-    write_summary(o.out, o, rs);
+    on_root([&] { write_summary(o.out, o, rs); });
     std::cout << "\nreport: " << (o.out / "report.md").string() << "\n";
     return 0;
   } catch (const keeler::invalid_input& e) {  // a bad option: nothing was run
+    if (!root()) return 2;  // rank 0 says it
     std::cerr << e.what() << "\n(fomalhaut --help lists the options)\n";
     return 2;
   } catch (const std::exception& e) {  // files: what was finished is kept in the output directory
+    if (!root()) return 1;  // every rank throws the same error (keeler::mpi::collectively); rank 0 says it
     std::cerr << e.what() << "\n";
     return 1;
   }

@@ -1,7 +1,8 @@
 // examples/survey/config.hpp — a TOML config file (toml++), read strictly:
-// every value the program reads is checked against its rule, and a key the
-// program does not know is an error, so a misspelt key is never silently
-// ignored. Every message names the file, the key and the rule:
+// the program names every key it knows when it opens the file, a key it
+// does not know is an error before anything is read (so a misspelt key is
+// never silently ignored, nor reported as the missing key it was meant to
+// be), and every value is checked against its rule. Every message names the file, the key and the rule:
 //   survey.toml: grid.planet_e = 1.2 must be in [0, 1)
 //   survey.toml: unknown key 'belt.partcles'
 //   survey.toml: run.t_end is missing (a number of years > 0)
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <set>
 #include <sstream>
 #include <string>
@@ -24,7 +26,8 @@ namespace survey {
 
 class config_file {
  public:
-  explicit config_file(const std::filesystem::path& file) : file_(file) {
+  /// Opens file; known: every key (dotted) the program may read.
+  config_file(const std::filesystem::path& file, std::set<std::string> known) : file_(file), known_(std::move(known)) {
     try {
       root_ = toml::parse_file(file.string());
     } catch (const toml::parse_error& e) {
@@ -32,6 +35,7 @@ class config_file {
       s << file.string() << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
       throw keeler::invalid_input(s.str());
     }
+    walk(root_, "");
   }
 
   const std::filesystem::path& path() const { return file_; }
@@ -83,13 +87,10 @@ class config_file {
     return *n->value<bool>();
   }
 
-  /// Every key in the file the program read; any other is an error.
-  void reject_unknown() const { walk(root_, ""); }
-
  private:
   std::filesystem::path file_;
   toml::table root_;
-  std::set<std::string> used_;
+  std::set<std::string> known_;
 
   [[noreturn]] void fail(const std::string& what) const {
     throw keeler::invalid_input(file_.string() + ": " + what);
@@ -101,7 +102,7 @@ class config_file {
     return s.str();
   }
   const toml::node* node(const std::string& key) {
-    used_.insert(key);
+    if (!known_.count(key)) throw std::logic_error("config_file: key '" + key + "' is not in the known list");
     return root_.at_path(key).node();
   }
   double scalar(const std::string& key, const toml::node* n) const {
@@ -118,7 +119,7 @@ class config_file {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (const auto* sub = v.as_table()) {
         walk(*sub, key);
-      } else if (!used_.count(key)) {
+      } else if (!known_.count(key)) {
         fail("unknown key '" + key + "'");
       }
     }

@@ -44,7 +44,9 @@ struct settings {
 /// The settings of a config file; keeler::invalid_input naming the file,
 /// the key and the rule for a missing, unknown or out-of-range value.
 inline settings read_settings(const fs::path& file) {
-  config_file c(file);
+  config_file c(file, {"star.mass", "star.radius", "belt.particles", "belt.a_min", "belt.a_max", "belt.i_max",
+                       "belt.forced", "run.t_end", "run.dt", "run.chunk", "run.r_max", "run.threads",
+                       "grid.planet_mass", "grid.planet_a", "grid.planet_e", "grid.seed"});
   settings s;
   const double inf = HUGE_VAL;
   s.m_star = c.number("star.mass", 0, 1e3, "must be > 0 (M_sun)", std::nullopt, true);
@@ -63,10 +65,13 @@ inline settings read_settings(const fs::path& file) {
   s.a_pl = c.numbers("grid.planet_a", 0, inf, "must be > 0 (au)", true);
   s.e_pl = c.numbers("grid.planet_e", 0, 0.999999, "must be in [0, 1)");
   s.seeds = c.numbers("grid.seed", 0, 0x1p53, "must be whole numbers from 0 to 2^53");
-  for (double v : s.seeds)
-    if (v != std::floor(v))
-      throw keeler::invalid_input(file.string() + ": grid.seed value " + std::to_string(v) + " must be a whole number");
-  c.reject_unknown();
+  for (std::size_t i = 0; i < s.seeds.size(); ++i)
+    if (s.seeds[i] != std::floor(s.seeds[i])) {
+      char v[40];
+      std::snprintf(v, sizeof v, "%.10g", s.seeds[i]);
+      throw keeler::invalid_input(file.string() + ": grid.seed[" + std::to_string(i) + "] = " + v +
+                                  " must be a whole number");
+    }
   return s;
 }
 

@@ -1,4 +1,5 @@
-// keeler/keeler.hpp — the umbrella header: includes every public header.
+// keeler/keeler.hpp — the umbrella header: includes every public header but
+// the optional MPI layer (keeler/parallel/mpi.hpp, which needs <mpi.h>).
 #pragma once
 
 #include <keeler/core/anomaly.hpp>

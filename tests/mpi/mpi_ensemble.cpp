@@ -5,10 +5,10 @@
 //
 //   mpi_ensemble serial|mpi wh|bs OUT CHECKPOINT [threads] [slow_ms]
 //
-// wh: 1200 test particles from 3.5 to 12 au among a Jupiter and a Saturn
+// wh: 1201 test particles from 3.5 to 12 au among a Jupiter and a Saturn
 // that the Wisdom-Holman map integrates with them (nbody_planets), 3000 yr
 // in 30 chunks; many are removed in the planets' Hill spheres, some thrown
-// out past 60 au. bs: 240 grains of beta 0, 0.05, 0.2 with radiation
+// out past 60 au. bs: 241 grains of beta 0, 0.05, 0.2 with radiation
 // pressure and PR drag near Jupiter on its fixed orbit (Bulirsch-Stoer),
 // 300 yr in 10 chunks. Each writes into OUT: particles.npy (the survivors'
 // rows), removals.npy (the records' rows), profile.npy (the survivors'
@@ -117,13 +117,13 @@ int main(int argc, char** argv) {
       keeler::wisdom_holman wh(
           keeler::nbody_planets<>(gm, {{c::G * c::jupiter_mass, jupiter}, {c::G * 0.2994 * c::jupiter_mass, saturn}}),
           {.dt = 0.6, .threads = threads}, keeler::no_force{}, keeler::hill_or_distance(60.0));
-      o = run(wh, belt(1200, 3.5, 12.0, gm, 7, {0.0}), 3000.0, 100.0, distributed, ckpt, slow_ms,
+      o = run(wh, belt(1201, 3.5, 12.0, gm, 7, {0.0}), 3000.0, 100.0, distributed, ckpt, slow_ms,
               {0.0, 1000.3, 2990.0});
     } else if (kind == "bs") {
       keeler::bulirsch_stoer bs(keeler::fixed_orbit_planets<>(gm, {{c::G * c::jupiter_mass, jupiter}}),
                                 {.eps_rel = 1e-9, .threads = threads}, keeler::radiation_force<>{},
                                 keeler::hill_or_distance(100.0));
-      o = run(bs, belt(240, 4.0, 9.0, gm, 11, {0.0, 0.05, 0.2}), 300.0, 30.0, distributed, ckpt, slow_ms,
+      o = run(bs, belt(241, 4.0, 9.0, gm, 11, {0.0, 0.05, 0.2}), 300.0, 30.0, distributed, ckpt, slow_ms,
               {15.5, 150.0});
     } else {
       std::cerr << "mpi_ensemble: integrator " << kind << " must be wh or bs\n";

@@ -8,6 +8,9 @@
 #     removal records, the binned profile and the observer's snapshots
 #     identical. Then a job on 2 ranks killed with SIGKILL mid-run, restarted
 #     on 3 ranks, and again on 1: identical survivors, removals and profile.
+#   run.sh fomalhaut MPIEXEC examples/fomalhaut_mpi WORK
+#     the Fomalhaut example (a small run of two models) under mpirun -np 2, 3
+#     against the one-process build: every output file identical.
 #   run.sh survey MPIEXEC examples/survey CONFIG_DIR WORK
 #     the survey example's small grid (one model with its planet inside the
 #     star) in one process and under mpirun -np 1, 2, 3: every model's files
@@ -52,6 +55,19 @@ kill_rank_when() {
   fail "the run never reached the point to kill it at ($test $arg)"
 }
 # The run with checkpoint directory $1 has written shares of chunk 8 or later.
+# run_and_kill LOG FINAL TEST ARG KEY command...: runs the command in the
+# background, SIGKILLs one of its ranks when `TEST ARG` holds, and checks
+# that the job failed before it wrote FINAL (else the test proves nothing).
+run_and_kill() {
+  local log=$1 final=$2 test=$3 arg=$4 key=$5 rc=0 job
+  shift 5
+  "$@" >"$log" 2>&1 &
+  job=$!
+  kill_rank_when "$test" "$arg" "$key"
+  wait "$job" || rc=$?
+  [ "$rc" -ne 0 ] || fail "the killed job exited with 0"
+  [ ! -e "$final" ] || fail "the killed job finished before the kill ($final exists): the test proves nothing"
+}
 test_done() { [ -e "$1" ]; }
 past_chunk_8() {
   local k
@@ -88,15 +104,8 @@ ensemble)
 
   # Killed mid-run on 2 ranks, restarted on 3, then the finished run on 1.
   d="$work/wh-killed"
-  set +e
-  "${mpi[@]}" -np 2 "$prog" mpi wh "$d" "$d.ckpt" 1 150 >"$work/killed.log" 2>&1 &
-  job=$!
-  kill_rank_when past_chunk_8 "$d.ckpt" "$d.ckpt"
-  wait "$job"
-  rc=$?
-  set -e
-  [ "$rc" -ne 0 ] || fail "the killed job exited with 0"
-  [ ! -e "$d/particles.npy" ] || fail "the killed job finished before the kill: the test proves nothing"
+  run_and_kill "$work/killed.log" "$d/particles.npy" past_chunk_8 "$d.ckpt" "$d.ckpt" \
+    "${mpi[@]}" -np 2 "$prog" mpi wh "$d" "$d.ckpt" 1 150
   "${mpi[@]}" -np 3 "$prog" mpi wh "$d" "$d.ckpt"
   same_files "$work/wh-serial" "$d" particles.npy removals.npy profile.npy
   echo "wh: killed on 2 ranks, restarted on 3: identical"
@@ -138,18 +147,31 @@ survey)
   # Killed on 2 ranks once the first model is done, restarted on 3.
   d="$work/killed"
   mkdir -p "$d"
-  set +e
-  "${mpi[@]}" -np 2 "$prog" "$cfg" --out "$d" >"$d.log" 2>&1 &
-  job=$!
-  kill_rank_when test_done "$d/model_0/result.csv" "$d"
-  wait "$job"
-  rc=$?
-  set -e
-  [ "$rc" -ne 0 ] || fail "the killed survey exited with 0"
-  [ ! -e "$d/summary.csv" ] || fail "the killed survey finished before the kill: the test proves nothing"
+  run_and_kill "$d.log" "$d/summary.csv" test_done "$d/model_0/result.csv" "$d" \
+    "${mpi[@]}" -np 2 "$prog" "$cfg" --out "$d"
   run_survey "$d" "${mpi[@]}" -np 3 "$prog"
   compare_survey "$ref" "$d"
   echo "survey: killed on 2 ranks, restarted on 3: identical"
+  ;;
+fomalhaut)
+  work=$1
+  serial=${prog%_mpi}
+  rm -rf "$work"
+  mkdir -p "$work"
+  args=(--preset quick --particles 300 --t-age 2e5 --chunk 5e4 --t-col 2e3 --models 1,10)
+  "$serial" "${args[@]}" --out "$work/serial" >"$work/serial.log"
+  for np in 2 3; do
+    d="$work/np$np"
+    "${mpi[@]}" -np "$np" "$prog" "${args[@]}" --out "$d" >"$d.log"
+    for m in M1 M10; do
+      same_files "$work/serial/$m" "$d/$m" parents.npy profiles.csv $(cd "$work/serial/$m" && ls grains_beta*.npy)
+    done
+    # summary.csv: all but the wall times (its last two columns)
+    cmp -s <(cut -d, -f1-22 "$work/serial/summary.csv") <(cut -d, -f1-22 "$d/summary.csv") ||
+      fail "summary.csv of $d differs from one process's"
+    [ "$(head -1 "$work/serial/summary.csv" | cut -d, -f23)" = seconds_step1 ] || fail "summary.csv's columns moved"
+    echo "fomalhaut: -np $np identical to one process"
+  done
   ;;
 *)
   fail "unknown test '$what'"

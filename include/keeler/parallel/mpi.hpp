@@ -358,6 +358,9 @@ checkpointed_run<double> run_distributed(I& integ, const particle_batch<double>&
       mine = slice(start, share_of(start.size(), me, p));
       return;
     }
+    if (!rec->arrays.count("counts"))
+      throw invalid_input(std::string(who) + ": the checkpoint in '" + plan.dir.string() +
+                          "' was written by one process (run_checkpointed): go on with run_checkpointed, or remove it");
     keeler::detail::require_same_run(rec->at("fingerprint").data, fp, plan.dir, who);
     done = std::uint64_t(rec->at("chunks").data.at(0));
     const auto& counts = rec->at("counts").data;  // particles per old share, in rank order
