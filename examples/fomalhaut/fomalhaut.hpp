@@ -42,9 +42,11 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace fomalhaut {
@@ -100,6 +102,11 @@ struct settings {
   /// each particle's straight track over the last step (true; see
   /// keeler::hill_sphere_rule's lookback), as swift checks encounters.
   bool hill_within_step = false;
+  /// Step 1's time averages (sec. 3.2.2, Figs. 5 and 7): the survivors are
+  /// carried on for t_window after t_age (beta = 0) and their semimajor axes
+  /// averaged over samples every window_every steps.
+  double t_window = 1e5;              ///< yr
+  std::size_t window_every = 4;       ///< steps between samples
 };
 
 inline double gm_star(const settings& s) { return keeler::constants::G * s.m_star; }
@@ -252,6 +259,77 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
   r.t = run.t;
   r.chunks_run = run.chunks_run;
   return r;
+}
+
+// ---- Step 1's time averages (sec. 3.2.2; Figs. 5 and 7) ----------------------
+
+/// Each Step 1 survivor's semimajor axis (heliocentric, about G M_*)
+/// averaged over s.t_window after t_age, the parents carried on with the
+/// same map, step and removal from their states at t_age, sampled every
+/// s.window_every steps from t_age on; in the survivors' order. A parent
+/// removed during the window is averaged over its samples until then. Step 2
+/// starts from the states at t_age, as in the paper: the window changes
+/// nothing else.
+inline std::vector<double> time_averaged_a(const model& m, const settings& s, const step1_result& s1) {
+  keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star(s), {{gm_planet(m), s1.planet}}, s1.t),
+                           {.dt = s.dt, .threads = s.threads}, keeler::no_force{}, parents_removal(s));
+  const std::size_t n = s1.survivors.size();
+  std::unordered_map<std::int64_t, std::size_t> index;
+  for (std::size_t i = 0; i < n; ++i) index[s1.survivors.id(i)] = i;
+  std::vector<double> sum(n, 0.0), samples(n, 0.0);
+  auto sample = keeler::observe_every(double(s.window_every) * s.dt, [&](double, const keeler::particle_batch<>& p) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::size_t k = index.at(p.id(i));
+      sum[k] += keeler::elements_from_state(p.state(i), gm_star(s)).a;
+      samples[k] += 1;
+    }
+  });
+  auto b = s1.survivors;
+  wh.integrate(b, s1.t, s1.t + s.t_window, sample);
+  for (std::size_t k = 0; k < n; ++k) sum[k] /= samples[k];  // every survivor is sampled at t_age
+  return sum;
+}
+
+/// The semimajor axis of the planet's exterior p:q mean-motion resonance
+/// (p > q): the test-particle orbit about G M_* whose period is p/q times
+/// the planet's about G (M_* + M_pl) (Kepler's third law).
+inline double resonance_a(const model& m, const settings& s, int p, int q) {
+  return m.a_pl * std::pow(double(p) / double(q), 2.0 / 3.0) * std::cbrt(gm_star(s) / (gm_star(s) + gm_planet(m)));
+}
+
+/// How empty a resonance is in a set of time-averaged semimajor axes.
+struct resonance_count {
+  int p = 0, q = 0;      ///< the p:q resonance
+  double a = 0;          ///< where it lies (au)
+  double count = 0;      ///< averaged a within +- half_width of it
+  double expected = 0;   ///< the count the band around it (+- band, the window left out) predicts
+};
+
+/// For each exterior resonance p:q, order p - q from 1 to max_order, p up to
+/// max_p, p and q coprime, lying in [a0, a1]: the averaged semimajor axes
+/// within +- half_width of it against the number the neighbouring band
+/// predicts. count / expected well below 1 is a gap (Fig. 5's Kirkwood-like
+/// gaps); above 1, a resonance the parents occupy (Fig. 10).
+inline std::vector<resonance_count> resonance_counts(const model& m, const settings& s, const std::vector<double>& mean_a,
+                                                     double a0, double a1, double half_width = 0.15,
+                                                     double band = 1.0, int max_order = 4, int max_p = 13) {
+  std::vector<resonance_count> out;
+  for (int p = 2; p <= max_p; ++p)
+    for (int q = std::max(1, p - max_order); q < p; ++q) {
+      if (std::gcd(p, q) != 1) continue;
+      resonance_count r{p, q, resonance_a(m, s, p, q), 0, 0};
+      if (r.a < a0 || r.a > a1) continue;
+      double around = 0;
+      for (double a : mean_a) {
+        const double d = std::abs(a - r.a);
+        r.count += d <= half_width;
+        around += d > half_width && d <= band;
+      }
+      r.expected = around * half_width / (band - half_width);
+      out.push_back(r);
+    }
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.a < y.a; });
+  return out;
 }
 
 // ---- Step 2 ----------------------------------------------------------------

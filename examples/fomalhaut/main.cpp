@@ -13,7 +13,8 @@
 // beta's grains when done; a rerun goes on from there. Outputs per model
 // (DIR/M<mass>): parents.npy and grains_beta<b>.npy (rows id, x, y, z, vx,
 // vy, vz, heliocentric au, au/yr), profiles.csv (a, N_beta per beta, tau,
-// K05); for all models DIR/summary.csv and DIR/report.md (ours beside Table
+// K05), parents_averaged.csv (time-averaged a, inclinations) and
+// resonances.csv (the planet's resonances and the parents there); for all models DIR/summary.csv and DIR/report.md (ours beside Table
 // 1 and the paper's text). plots.py draws the figures from them.
 #include "fomalhaut.hpp"
 
@@ -157,6 +158,11 @@ struct model_result {
   std::array<std::size_t, 8> grains{};
   edge_measures edge;
   double inclination_raised = 0;  // fraction of parents with i - i0 > 0.0025
+  double zone_edge = 0;           // a_pl (1 + 2 mu^(2/7)), the chaotic zone's edge (Fig. 5's caption)
+  double inside_zone = 0;         // fraction of survivors with <a> inside it
+  std::size_t near_edge = 0;      // survivors with <a> in 132-133.1 au (sec. 3.2.2)
+  double near_edge_raised = 0;    // the fraction of those with i - i0 > 0.0025 (paper: 10% for 1 M_J)
+  std::vector<resonance_count> resonances;  // exterior resonances beyond the zone's edge (Fig. 5)
   double t_step1 = 0, t_step2 = 0;
 };
 
@@ -178,14 +184,40 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
             << " yr (" << fmt(r.t_step1, "%.1f") << " s" << (s1.chunks_run == 0 ? ", from checkpoint" : "")
             << ")\n";
   {
+    // Inclination changes (Fig. 7) and time-averaged semimajor axes (Fig. 5).
     std::vector<double> inc0;
     parents_start(m, s, &inc0);
-    std::size_t raised = 0;
+    const auto mean_a = time_averaged_a(m, s, s1);
+    const double mu = gm_planet(m) / gm_star(s);
+    r.zone_edge = m.a_pl * (1 + 2 * std::pow(mu, 2.0 / 7.0));
+    keeler::csv_table avg;
+    avg.names = {"id", "a_mean", "a", "e", "inc0", "inc", "delta_i"};
+    avg.columns.assign(avg.names.size(), {});
+    std::size_t raised = 0, inside = 0, near = 0, near_raised = 0;
     for (std::size_t i = 0; i < s1.survivors.size(); ++i) {
       const auto el = keeler::elements_from_state(s1.survivors.state(i), gm_star(s));
-      raised += el.inc - inc0[std::size_t(s1.survivors.id(i))] > 0.0025;
+      const double i0 = inc0[std::size_t(s1.survivors.id(i))], di = el.inc - i0;
+      raised += di > 0.0025;
+      inside += mean_a[i] < r.zone_edge;
+      if (mean_a[i] >= 132.0 && mean_a[i] <= 133.1) near += 1, near_raised += di > 0.0025;
+      const double row[] = {double(s1.survivors.id(i)), mean_a[i], el.a, el.e, i0, el.inc, di};
+      for (std::size_t q = 0; q < avg.names.size(); ++q) avg.columns[q].push_back(row[q]);
     }
     r.inclination_raised = r.survivors ? double(raised) / double(r.survivors) : 0.0;
+    r.inside_zone = r.survivors ? double(inside) / double(r.survivors) : 0.0;
+    r.near_edge = near;
+    r.near_edge_raised = near ? double(near_raised) / double(near) : 0.0;
+    r.resonances = resonance_counts(m, s, mean_a, m.a_min, 160.0);  // empty bins inside the zone expect nothing
+    keeler::csv_table res;
+    res.names = {"p", "q", "a", "count", "expected"};
+    res.columns.assign(res.names.size(), {});
+    for (const auto& x : r.resonances)
+      for (std::size_t q = 0; const double v : {double(x.p), double(x.q), x.a, x.count, x.expected})
+        res.columns[q++].push_back(v);
+    on_root([&] {
+      keeler::write_csv((dir / "parents_averaged.csv").string(), avg);
+      keeler::write_csv((dir / "resonances.csv").string(), res);
+    });
   }
   // Steps 2 and 3: all beta in one run, then each beta's wires.
   t0 = std::chrono::steady_clock::now();
@@ -277,6 +309,29 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
        << " | " << fmt(r.edge.tau.delta, "%.3f") << " | " << fmt(r.edge.coefficient, "%.3f") << " | "
        << fmt(r.edge.hill_separation, "%.2f") << " | " << fmt(r.edge.apocentre, "%.1f") << " | "
        << fmt(100 * r.inclination_raised, "%.1f") << "% |\n";
+  md << "\nTime-averaged semimajor axes <a> of the stable parents over " << o.s.t_window
+     << " yr after t_age (Fig. 5) and their inclination changes (Fig. 7). A resonance p:q is listed as a gap when "
+        "the parents within 0.15 au of it number less than half of what the band within 1 au of it predicts "
+        "(at least 3 expected), as occupied when more than 1.5 times; count / expected in brackets "
+        "(`M<mass>/resonances.csv` has all).\n\n"
+        "| M_pl (M_J) | chaotic zone edge a_pl (1 + 2 mu^(2/7)) (au) | survivors with <a> inside it (paper: none) |"
+        " i raised > 0.0025 (paper < 10%) | <a> in 132-133.1 au: parents, raised (paper: 10% for 1 M_J) |"
+        " gaps at resonances (paper: gaps at MMRs) | occupied resonances |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs) {
+    std::string gaps, full;
+    for (const auto& x : r.resonances) {
+      if (x.expected < 3) continue;
+      const double ratio = x.count / x.expected;
+      const std::string item = std::to_string(x.p) + ":" + std::to_string(x.q) + " at " + fmt(x.a, "%.1f") +
+                               " au (" + fmt(x.count, "%.0f") + "/" + fmt(x.expected, "%.1f") + ")";
+      if (ratio < 0.5) gaps += (gaps.empty() ? "" : ", ") + item;
+      if (ratio > 1.5) full += (full.empty() ? "" : ", ") + item;
+    }
+    md << "| " << r.m.m_pl_mj << " | " << fmt(r.zone_edge, "%.1f") << " | " << fmt(100 * r.inside_zone, "%.1f")
+       << "% | " << fmt(100 * r.inclination_raised, "%.1f") << "% | " << r.near_edge << ", "
+       << fmt(100 * r.near_edge_raised, "%.1f") << "% | " << (gaps.empty() ? "none" : gaps) << " | "
+       << (full.empty() ? "none" : full) << " |\n";
+  }
   md << "\nWall time: ";
   for (const auto& r : rs)
     md << r.m.m_pl_mj << " M_J " << fmt(r.t_step1, "%.1f") << " s (Step 1) + " << fmt(r.t_step2, "%.1f")

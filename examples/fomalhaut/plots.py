@@ -4,10 +4,11 @@
     /usr/bin/python3 examples/fomalhaut/plots.py fomalhaut_out/paper
 
 Writes DIR/figures/*.png, after the paper's figures (Chiang et al. 2009):
-snapshots of parents and beta = 0.1 grains (Fig. 4), N_beta and tau for
-1 M_J (Fig. 5), tau for every model against K05 (Fig. 6), the parents'
-semimajor axes (with the mean-motion resonance gaps) and eccentricity
-vectors. Needs numpy and matplotlib (Debian: python3-numpy,
+snapshots of parents and beta = 0.1 grains (Figs. 1 and 4), N_beta and tau
+for 1 M_J (Fig. 2), tau for every model against K05 (Fig. 3), histograms
+of the parents' time-averaged semimajor axes with the resonances (Fig. 5,
+averaged_a.png), their inclination changes (Fig. 7, inclinations.png), and
+the osculating a and eccentricity vectors at t_age (parents_a_e.png). Needs numpy and matplotlib (Debian: python3-numpy,
 python3-matplotlib).
 """
 import csv
@@ -124,6 +125,46 @@ def main(out):
     fig.tight_layout()
     fig.savefig(os.path.join(fig_dir, "parents_a_e.png"), dpi=110)
     plt.close(fig)
+    # Time-averaged semimajor axes (paper Fig. 5) and inclination changes
+    # (Fig. 7), with the planet's pericentre-apocentre bar, Fom b's
+    # de-projected 119 au (sec. 3.2.3) and the resonances found as gaps.
+    summary = read_csv(os.path.join(out, "summary.csv"))
+    planet = {float(m): (a, e) for m, a, e in zip(summary["m_pl_mj"], summary["a_pl"], summary["e_pl_used"])}
+    fig5, ax5 = plt.subplots(len(models), 1, figsize=(8, 2.3 * len(models)), sharex=True, squeeze=False)
+    fig7, ax7 = plt.subplots(len(models), 1, figsize=(8, 2.3 * len(models)), sharex=True, squeeze=False)
+    for row, m in enumerate(models):
+        avg = read_csv(os.path.join(out, m, "parents_averaged.csv"))
+        res = read_csv(os.path.join(out, m, "resonances.csv"))
+        a_pl, e_pl = planet[float(m[1:])]
+        h = ax5[row, 0]
+        counts, _, _ = h.hist(avg["a_mean"], bins=np.arange(80, 160.05, 0.1), color="k")
+        top = max(counts.max(), 1)
+        h.errorbar([a_pl], [0.85 * top], xerr=[[a_pl * e_pl], [a_pl * e_pl]], fmt="o", color="k", capsize=3)
+        h.axvline(119.0, color="gray", ls=":", lw=1)
+        gaps = [(p, q, a) for p, q, a, n, want in zip(res["p"], res["q"], res["a"], res["count"], res["expected"])
+                if want >= 3 and n / want < 0.5]
+        for k, (p, q, a) in enumerate(gaps):  # labels at staggered heights: neighbours lie < 1 au apart
+            h.annotate(f"{int(p)}:{int(q)}", (a, (0.62 - 0.1 * (k % 3)) * top), ha="center", fontsize=7, color="r")
+            h.axvline(a, color="r", lw=0.4)
+        h.set_ylabel(f"{m[1:]} M_J")
+        di = avg["delta_i"]
+        g = ax7[row, 0]
+        g.plot(avg["a_mean"], di, ".", ms=1.5, color="k")
+        g.plot([a_pl], [0], "o", color="k")
+        g.axhline(0.0025, color="gray", ls=":", lw=1)
+        g.text(0.02, 0.8, f"{100 * np.mean(di > 0.0025):.1f}% raised > 0.0025 rad", transform=g.transAxes, fontsize=8)
+        for k, (p, q, a) in enumerate(gaps):
+            g.annotate(f"{int(p)}:{int(q)}", (a, (0.9 - 0.12 * (k % 3)) * g.get_ylim()[1]), ha="center", fontsize=7,
+                       color="r")
+        g.set_ylabel(f"{m[1:]} M_J: i - i0")
+    ax5[-1, 0].set_xlabel("time-averaged semimajor axis (au), 0.1 au bins")
+    ax5[-1, 0].set_xlim(80, 160)
+    ax7[-1, 0].set_xlabel("time-averaged semimajor axis (au)")
+    ax7[-1, 0].set_xlim(80, 160)
+    for f, name in ((fig5, "averaged_a.png"), (fig7, "inclinations.png")):
+        f.tight_layout()
+        f.savefig(os.path.join(fig_dir, name), dpi=110)
+        plt.close(f)
     print("figures in", fig_dir)
 
 

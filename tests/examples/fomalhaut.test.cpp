@@ -114,3 +114,71 @@ TEST_CASE("Fomalhaut Steps 1-4 at small scale: the 1 M_J planet puts the edge at
   CHECK(edge.tau.a_peak > 130);
   CHECK(edge.tau.a_peak < 145);
 }
+
+TEST_CASE("Fomalhaut resonances lie where Kepler's third law puts them and gaps are found", "[fomalhaut]") {
+  fomalhaut::settings s;
+  const auto& m = model_1mj();
+  // The p:q resonance: the particle's period about G M_* is p/q the planet's
+  // about G (M_* + M_pl).
+  const double gm = fomalhaut::gm_star(s), gp = fomalhaut::gm_planet(m);
+  for (auto [p, q] : {std::pair{4, 3}, {3, 2}, {9, 7}, {5, 4}}) {
+    const double a = fomalhaut::resonance_a(m, s, p, q);
+    const double ratio = std::sqrt(a * a * a / gm) / std::sqrt(m.a_pl * m.a_pl * m.a_pl / (gm + gp));
+    CHECK(ratio == Approx(double(p) / q).epsilon(1e-14));
+  }
+  // The paper (sec. 3.2.2): 132-133.1 au is "the inner edge of the belt, in
+  // the vicinity of the 4:3 resonance" for 1 M_J at 109 au.
+  CHECK(fomalhaut::resonance_a(m, s, 4, 3) > 131.5);
+  CHECK(fomalhaut::resonance_a(m, s, 4, 3) < 133.1);
+  // A uniform set of semimajor axes with the 4:3 emptied: a gap there only.
+  const double a43 = fomalhaut::resonance_a(m, s, 4, 3);
+  std::vector<double> a;
+  for (double x = 125.0; x < 150.0; x += 0.01)
+    if (std::abs(x - a43) > 0.2) a.push_back(x);
+  for (const auto& r : fomalhaut::resonance_counts(m, s, a, 126.0, 149.0)) {
+    INFO(r.p << ":" << r.q << " at " << r.a << ": " << r.count << " of " << r.expected);
+    if (r.p == 4 && r.q == 3) CHECK(r.count == 0);
+    else if (std::abs(r.a - a43) > 1.2) CHECK(r.count / r.expected == Approx(1.0).epsilon(0.05));
+  }
+}
+
+TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull and close to a with it",
+          "[fomalhaut]") {
+  fomalhaut::settings s;
+  s.particles = 300;
+  s.t_age = 1e5;
+  s.chunk = 1e5;
+  s.t_window = 2e4;
+  s.threads = 1;
+  // A planet of 10^-9 M_J: Kepler orbits about the star, a constant.
+  auto light = model_1mj();
+  light.m_pl_mj = 1e-9;
+  const auto s1 = fomalhaut::run_step1(light, s, fresh_dir("window_light"));
+  REQUIRE(s1.survivors.size() == s.particles);
+  const auto mean = fomalhaut::time_averaged_a(light, s, s1);
+  double worst = 0;
+  for (std::size_t i = 0; i < mean.size(); ++i) {
+    const double a = keeler::elements_from_state(s1.survivors.state(i), fomalhaut::gm_star(s)).a;
+    worst = std::max(worst, std::abs(mean[i] / a - 1));
+  }
+  CHECK(worst < 1e-8);
+  // With the 1 M_J planet: most survivors are on secularly forced orbits,
+  // whose heliocentric osculating a oscillates about a mean the window
+  // recovers, by the star's reflex motion about the barycentre, dv ~ mu v_pl:
+  // da ~ 2 a dv / v = 2 mu sqrt(a / a_pl) a ~ 0.13 au at 135 au (mu = 4e-4),
+  // plus the planet's direct pull of the same order; the bound is 0.5 au.
+  // At 10^5 yr a few are still being scattered out of the chaotic zone (by
+  // up to ~20 au), so the median is what is checked.
+  const auto& m = model_1mj();
+  const auto t1 = fomalhaut::run_step1(m, s, fresh_dir("window_1mj"));
+  const auto mean1 = fomalhaut::time_averaged_a(m, s, t1);
+  std::vector<double> moved;
+  for (std::size_t i = 0; i < mean1.size(); ++i)
+    moved.push_back(std::abs(mean1[i] - keeler::elements_from_state(t1.survivors.state(i), fomalhaut::gm_star(s)).a));
+  std::sort(moved.begin(), moved.end());
+  const double median = moved[moved.size() / 2];
+  WARN("1 M_J: median |<a> - a(t_age)| of " << moved.size() << " survivors: " << median << " au, largest "
+       << moved.back());
+  CHECK(median < 0.5);
+  CHECK(median > 1e-3);  // the planet's pull is there
+}
