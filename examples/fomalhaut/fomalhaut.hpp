@@ -159,14 +159,16 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
 
 /// A chunked, checkpointed run from 0 to t1: in this process, or over the
 /// ranks of mpirun (fomalhaut_mpi) with the results on every rank.
-template <class Integrator>
+/// An observer, if given, sees the whole batch at its times (over MPI: on
+/// rank 0 only).
+template <class Integrator, class Observer = keeler::no_observer>
 keeler::checkpointed_run<> run_chunks(Integrator& integ, const keeler::particle_batch<>& start, double t1,
-                                      const keeler::checkpoint_plan<>& plan) {
+                                      const keeler::checkpoint_plan<>& plan, Observer&& obs = Observer{}) {
 #ifdef KEELER_FOMALHAUT_MPI
-  return keeler::mpi::run_distributed(integ, start, 0.0, t1, plan, MPI_COMM_WORLD, keeler::no_observer{},
+  return keeler::mpi::run_distributed(integ, start, 0.0, t1, plan, MPI_COMM_WORLD, obs,
                                       keeler::mpi::results::everywhere);
 #else
-  return keeler::run_checkpointed(integ, start, 0.0, t1, plan);
+  return keeler::run_checkpointed(integ, start, 0.0, t1, plan, obs);
 #endif
 }
 
@@ -338,13 +340,29 @@ inline std::vector<resonance_count> resonance_counts(const model& m, const setti
 inline std::int64_t grain_id(std::int64_t parent, std::size_t k) { return parent * 100 + std::int64_t(k); }
 inline std::size_t beta_index(std::int64_t grain) { return std::size_t(grain % 100); }
 
+/// What Step 2 records of one beta's grains for Fig. 6 (sec. 3.2.2): all of
+/// them t_snapshot after release, and one grain — the first parent's — every
+/// `every` years from its release on (rows t, id, x, y, z, vx, vy, vz, beta).
+struct grain_record {
+  std::size_t beta_index = 5;  ///< beta = 0.1
+  double t_snapshot = 1e4;     ///< yr after release
+  double every = 1e3;          ///< yr between the trajectory's samples
+  keeler::particle_batch<> snapshot;
+  std::vector<double> trajectory;
+};
+
 /// Grains released from the parents with their positions and velocities, one
 /// per parent and beta (each grain carries its beta), integrated together
 /// for t_col with radiation pressure and PR drag and the planet on its fixed
-/// orbit from its state at release; checkpointed in dir / "step2".
+/// orbit from its state at release; checkpointed in dir / "step2". With a
+/// record, its snapshot and trajectory are taken during the run (an
+/// observer: the run's results are the same bits); only a run that computes
+/// all of Step 2 fills them (the chunks read from a checkpoint are not
+/// observed again).
 inline keeler::particle_batch<> run_step2(const model& m, const settings& s, const keeler::particle_batch<>& parents,
                                           const keeler::cartesian_state<>& planet, const std::vector<double>& beta_list,
-                                          const fs::path& dir, std::vector<keeler::removal_record<>>* removed = nullptr) {
+                                          const fs::path& dir, std::vector<keeler::removal_record<>>* removed = nullptr,
+                                          grain_record* record = nullptr) {
   keeler::particle_batch<> grains;
   grains.reserve(parents.size() * beta_list.size());
   for (std::size_t k = 0; k < beta_list.size(); ++k)
@@ -355,7 +373,32 @@ inline keeler::particle_batch<> run_step2(const model& m, const settings& s, con
                             keeler::hill_or_distance(s.r_max_grains));
   std::vector<double> fp = {double(s.seed), double(parents.size()), s.eps};
   fp.insert(fp.end(), beta_list.begin(), beta_list.end());
-  const auto run = run_chunks(bs, grains, s.t_col, {.dir = dir / "step2", .chunk = s.t_col / 10, .fingerprint = fp});
+  const keeler::checkpoint_plan<> plan{.dir = dir / "step2", .chunk = s.t_col / 10, .fingerprint = fp};
+  keeler::checkpointed_run<> run;
+  if (record && !parents.empty()) {
+    std::vector<double> times;
+    for (double t = 0; t <= s.t_col * (1 + 1e-12); t += record->every) times.push_back(std::min(t, s.t_col));
+    if (record->t_snapshot <= s.t_col) times.push_back(record->t_snapshot);
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    const std::int64_t traced = grain_id(parents.id(0), record->beta_index);
+    record->snapshot = {};
+    record->trajectory.clear();
+    run = run_chunks(bs, grains, s.t_col, plan, keeler::observe_at(times, [&](double t, const keeler::particle_batch<>& p) {
+                       for (std::size_t i = 0; i < p.size(); ++i) {
+                         if (beta_index(p.id(i)) != record->beta_index) continue;
+                         if (t == record->t_snapshot) record->snapshot.push_back(p, i);
+                         if (p.id(i) == traced) {
+                           const auto st = p.state(i);
+                           for (double v : {t, double(p.id(i)), st.r.x(), st.r.y(), st.r.z(), st.v.x(), st.v.y(),
+                                            st.v.z(), p.beta()[i]})
+                             record->trajectory.push_back(v);
+                         }
+                       }
+                     }));
+  } else {
+    run = run_chunks(bs, grains, s.t_col, plan);
+  }
   if (removed) *removed = run.removals;
   return run.particles;
 }

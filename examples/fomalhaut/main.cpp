@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 #include <thread>
 
@@ -163,6 +164,10 @@ struct model_result {
   std::size_t near_edge = 0;      // survivors with <a> in 132-133.1 au (sec. 3.2.2)
   double near_edge_raised = 0;    // the fraction of those with i - i0 > 0.0025 (paper: 10% for 1 M_J)
   std::vector<resonance_count> resonances;  // exterior resonances beyond the zone's edge (Fig. 5)
+  double free_e_median = 0, free_e_q90 = 0;  // |e - e_forced(<a>)| of the belt's survivors at t_age (Fig. 6)
+  double free_e_inner = 0, free_e_outer = 0;  // medians for <a> in 134-136 and 138-140 au
+  std::size_t belt_survivors = 0;             // survivors with <a> < 150 au
+  double aligned_15 = 0;                      // the fraction of those with |varpi| <= 15 deg
   double t_step1 = 0, t_step2 = 0;
 };
 
@@ -179,14 +184,20 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   r.t_step1 = seconds_since(t0);
   r.survivors = s1.survivors.size();
   write_batch(dir / "parents.npy", s1.survivors);
-  if (s1.chunks_run > 0) on_root([&] { fs::remove_all(dir / "step2"); });  // new parents: earlier grains are stale
+  if (s1.chunks_run > 0)  // new parents: earlier grains are stale
+    on_root([&] {
+      fs::remove_all(dir / "step2");
+      fs::remove(dir / "grains_beta0.1_t10000.npy");
+      fs::remove(dir / "trajectory_beta0.1.npy");
+    });
   std::cout << "Step 1: " << r.survivors << " of " << s.particles << " parents stable after " << s1.t
             << " yr (" << fmt(r.t_step1, "%.1f") << " s" << (s1.chunks_run == 0 ? ", from checkpoint" : "")
             << ")\n";
   {
     // Inclination changes (Fig. 7) and time-averaged semimajor axes (Fig. 5).
     std::vector<double> inc0;
-    parents_start(m, s, &inc0);
+    const auto start = parents_start(m, s, &inc0);
+    write_batch(dir / "parents_start.npy", start);  // t = 0, for Fig. 6
     const auto mean_a = time_averaged_a(m, s, s1);
     const double mu = gm_planet(m) / gm_star(s);
     r.zone_edge = m.a_pl * (1 + 2 * std::pow(mu, 2.0 / 7.0));
@@ -203,6 +214,33 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       const double row[] = {double(s1.survivors.id(i)), mean_a[i], el.a, el.e, i0, el.inc, di};
       for (std::size_t q = 0; q < avg.names.size(); ++q) avg.columns[q].push_back(row[q]);
     }
+    // Free eccentricities (Fig. 6): |e - e_forced(<a>)| (forced along varpi =
+    // 0, eq. ll), and the apsidal angles about the planet's (varpi = 0), of
+    // the belt's survivors (<a> < 150 au: the few scattered far out, with
+    // large e, would dominate a mean); medians overall and in two bands of
+    // <a>, to tell a dispersion that grows with M_pl from selection by survival.
+    std::vector<double> all, inner, outer;
+    std::size_t aligned = 0;
+    for (std::size_t i = 0; i < s1.survivors.size(); ++i) {
+      if (!(mean_a[i] < 150)) continue;
+      const auto el = keeler::elements_from_state(s1.survivors.state(i), gm_star(s));
+      const double varpi = std::remainder(el.Omega + el.omega, 2 * std::numbers::pi);
+      const double ef = keeler::forced_eccentricity(m.a_pl, e_pl(m, s), mean_a[i]);
+      const double free = std::hypot(el.e * std::cos(varpi) - ef, el.e * std::sin(varpi));
+      all.push_back(free);
+      if (mean_a[i] >= 134 && mean_a[i] < 136) inner.push_back(free);
+      if (mean_a[i] >= 138 && mean_a[i] < 140) outer.push_back(free);
+      aligned += std::abs(varpi) <= 15 * std::numbers::pi / 180;
+    }
+    const auto quantile = [](std::vector<double> v, double q) {
+      if (v.empty()) return double(NAN);
+      std::sort(v.begin(), v.end());
+      return v[std::size_t(q * double(v.size() - 1))];
+    };
+    r.free_e_median = quantile(all, 0.5), r.free_e_q90 = quantile(all, 0.9);
+    r.free_e_inner = quantile(inner, 0.5), r.free_e_outer = quantile(outer, 0.5);
+    r.belt_survivors = all.size();
+    r.aligned_15 = all.empty() ? 0.0 : double(aligned) / double(all.size());
     r.inclination_raised = r.survivors ? double(raised) / double(r.survivors) : 0.0;
     r.inside_zone = r.survivors ? double(inside) / double(r.survivors) : 0.0;
     r.near_edge = near;
@@ -221,7 +259,19 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   }
   // Steps 2 and 3: all beta in one run, then each beta's wires.
   t0 = std::chrono::steady_clock::now();
-  const auto all_grains = run_step2(m, s, s1.survivors, s1.planet, std::vector<double>(betas.begin(), betas.end()), dir);
+  // Fig. 6 wants the beta = 0.1 grains observed from their release on: a
+  // Step 2 whose observations are not on the disk is run again from the start.
+  grain_record rec;
+  const fs::path snap_file = dir / "grains_beta0.1_t10000.npy", traj_file = dir / "trajectory_beta0.1.npy";
+  if (!fs::exists(snap_file) || !fs::exists(traj_file)) on_root([&] { fs::remove_all(dir / "step2"); });
+  const auto all_grains = run_step2(m, s, s1.survivors, s1.planet, std::vector<double>(betas.begin(), betas.end()), dir,
+                                    nullptr, &rec);
+  on_root([&] {  // on every rank (a collective); the record is filled on rank 0, and only if Step 2 was computed
+    if (rec.trajectory.empty()) return;
+    const auto rows = keeler::batch_rows(rec.snapshot);
+    keeler::write_npy(snap_file.string(), rows.data, rows.shape);
+    keeler::write_npy(traj_file.string(), rec.trajectory, {rec.trajectory.size() / 9, 9});
+  });
   std::vector<keeler::beta_profile<double>> profiles;
   for (std::size_t k = 0; k < betas.size(); ++k) {
     const double beta = betas[k];
@@ -332,6 +382,16 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
        << fmt(100 * r.near_edge_raised, "%.1f") << "% | " << (gaps.empty() ? "none" : gaps) << " | "
        << (full.empty() ? "none" : full) << " |\n";
   }
+  md << "\nEccentricity vectors at t_age (Fig. 6) of the survivors with <a> < 150 au: the free eccentricity "
+        "|e - e_forced(<a>)| (forced from eq. ll at each parent's <a>, along varpi = 0) and the apsidal alignment "
+        "(paper: \"deviating by less than +-15 deg in most cases\", the free eccentricities' dispersion growing "
+        "with M_pl).\n\n"
+        "| M_pl (M_J) | survivors, <a> < 150 au | free e: median | 90% | median, <a> 134-136 au | median, <a> 138-140 au |"
+        " abs(varpi) <= 15 deg |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs)
+    md << "| " << r.m.m_pl_mj << " | " << r.belt_survivors << " | " << fmt(r.free_e_median, "%.4f") << " | "
+       << fmt(r.free_e_q90, "%.4f") << " | " << fmt(r.free_e_inner, "%.4f") << " | " << fmt(r.free_e_outer, "%.4f")
+       << " | " << fmt(100 * r.aligned_15, "%.1f") << "% |\n";
   md << "\nWall time: ";
   for (const auto& r : rs)
     md << r.m.m_pl_mj << " M_J " << fmt(r.t_step1, "%.1f") << " s (Step 1) + " << fmt(r.t_step2, "%.1f")

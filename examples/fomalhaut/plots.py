@@ -7,7 +7,9 @@ Writes DIR/figures/*.png, after the paper's figures (Chiang et al. 2009):
 snapshots of parents and beta = 0.1 grains (Figs. 1 and 4), N_beta and tau
 for 1 M_J (Fig. 2), tau for every model against K05 (Fig. 3), histograms
 of the parents' time-averaged semimajor axes with the resonances (Fig. 5,
-averaged_a.png), their inclination changes (Fig. 7, inclinations.png), and
+averaged_a.png), eccentricity vectors of parents and beta = 0.1 grains with
+one grain's trajectory (Fig. 6, eccentricity_vectors.png), the inclination
+changes (Fig. 7, inclinations.png), and
 the osculating a and eccentricity vectors at t_age (parents_a_e.png). Needs numpy and matplotlib (Debian: python3-numpy,
 python3-matplotlib).
 """
@@ -165,6 +167,37 @@ def main(out):
         f.tight_layout()
         f.savefig(os.path.join(fig_dir, name), dpi=110)
         plt.close(f)
+    # Eccentricity vectors (paper Fig. 6): all parents at t = 0 (green), the
+    # survivors at t_age (black), beta = 0.1 grains 10^4 yr (red) and t_col
+    # (blue) after release, one grain's trajectory every 10^3 yr; elements
+    # about G M_* (1 - beta).
+    cols = 3
+    rows = (len(models) + cols - 1) // cols
+    fig, ax = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.0 * rows), squeeze=False)
+    for k, m in enumerate(models):
+        g = ax[k // cols, k % cols]
+        for name, colour, gm, size in (("parents.npy", "k", GM, 1),
+                                       ("grains_beta0.1_t10000.npy", "r", GM * 0.9, 1),
+                                       ("grains_beta0.1.npy", "b", GM * 0.9, 1), ("parents_start.npy", "g", GM, 1)):
+            path = os.path.join(out, m, name)
+            if os.path.exists(path):
+                _, ev, _ = elements(np.load(path), gm)
+                g.plot(ev[:, 0], ev[:, 1], ",", color=colour, ms=size)
+        path = os.path.join(out, m, "trajectory_beta0.1.npy")
+        if os.path.exists(path):
+            _, ev, _ = elements(np.load(path)[:, 1:], GM * 0.9)
+            g.plot(ev[:, 0], ev[:, 1], "-o", color="orange", ms=2, lw=0.8)
+        g.set_title(f"{m[1:]} M_J", fontsize=9)
+        g.set_xlim(-0.05, 0.35)
+        g.set_ylim(-0.2, 0.2)
+        g.set_aspect("equal")
+        g.set_xlabel("e cos varpi")
+        g.set_ylabel("e sin varpi")
+    for k in range(len(models), rows * cols):
+        ax[k // cols, k % cols].axis("off")
+    fig.tight_layout()
+    fig.savefig(os.path.join(fig_dir, "eccentricity_vectors.png"), dpi=110)
+    plt.close(fig)
     print("figures in", fig_dir)
 
 

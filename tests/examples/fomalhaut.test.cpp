@@ -182,3 +182,39 @@ TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull
   CHECK(median < 0.5);
   CHECK(median > 1e-3);  // the planet's pull is there
 }
+
+TEST_CASE("Fomalhaut Step 2's record for Fig. 6 observes without changing the run", "[fomalhaut]") {
+  fomalhaut::settings s;
+  s.particles = 60;
+  s.t_col = 2000;
+  s.threads = 1;
+  const auto& m = model_1mj();
+  const auto parents = fomalhaut::parents_start(m, s);
+  const auto planet = fomalhaut::planet_start(m, s);
+  const std::vector<double> betas(fomalhaut::betas.begin(), fomalhaut::betas.end());
+  const auto plain = fomalhaut::run_step2(m, s, parents, planet, betas, fresh_dir("record_plain"));
+  fomalhaut::grain_record rec;
+  rec.t_snapshot = 1000, rec.every = 500;
+  const auto seen = fomalhaut::run_step2(m, s, parents, planet, betas, fresh_dir("record_seen"), nullptr, &rec);
+  REQUIRE(seen.size() == plain.size());
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    REQUIRE(seen.id(i) == plain.id(i));
+    REQUIRE(seen.x()[i] == plain.x()[i]);
+    REQUIRE(seen.vz()[i] == plain.vz()[i]);
+  }
+  // The trajectory: t = 0, 500, ..., 2000 of the first parent's beta = 0.1
+  // grain, starting at its parent's state and ending at the run's.
+  REQUIRE(rec.trajectory.size() == 5 * 9);
+  const std::int64_t traced = fomalhaut::grain_id(parents.id(0), 5);
+  for (std::size_t k = 0; k < 5; ++k) {
+    CHECK(rec.trajectory[9 * k] == Approx(500.0 * double(k)));
+    CHECK(rec.trajectory[9 * k + 1] == double(traced));
+    CHECK(rec.trajectory[9 * k + 8] == 0.1);
+  }
+  CHECK(rec.trajectory[2] == parents.x()[0]);
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (seen.id(i) == traced) CHECK(rec.trajectory[4 * 9 + 2] == seen.x()[i]);
+  // The snapshot: every beta = 0.1 grain still there at 1000 yr.
+  CHECK(rec.snapshot.size() >= fomalhaut::grains_of(seen, 5).size());
+  for (std::size_t i = 0; i < rec.snapshot.size(); ++i) CHECK(fomalhaut::beta_index(rec.snapshot.id(i)) == 5);
+}

@@ -164,7 +164,8 @@ fomalhaut)
     d="$work/np$np"
     "${mpi[@]}" -np "$np" "$prog" "${args[@]}" --out "$d" >"$d.log"
     for m in M1 M10; do
-      same_files "$work/serial/$m" "$d/$m" parents.npy profiles.csv $(cd "$work/serial/$m" && ls grains_beta*.npy)
+      same_files "$work/serial/$m" "$d/$m" parents.npy parents_start.npy profiles.csv parents_averaged.csv resonances.csv \
+        trajectory_beta0.1.npy $(cd "$work/serial/$m" && ls grains_beta*.npy)
     done
     # summary.csv: all but the wall times (its last two columns)
     cmp -s <(cut -d, -f1-22 "$work/serial/summary.csv") <(cut -d, -f1-22 "$d/summary.csv") ||
