@@ -15,6 +15,7 @@
 #include <keeler/keeler.hpp>
 #include <keeler/parallel/mpi.hpp>
 
+#include "bench_util.hpp"
 #include "support/anchors_system.hpp"
 
 #include <benchmark/benchmark.h>
@@ -65,6 +66,7 @@ int main(int argc, char** argv) {
   keeler::mpi::session mpi(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (keeler::mpi::rank() == 0) {
+    keeler_bench::add_context();
     benchmark::AddCustomContext("mpi_ranks", std::to_string(keeler::mpi::size()));
     benchmark::RunSpecifiedBenchmarks();
   } else {  // the other ranks run the same benchmarks and report nothing
