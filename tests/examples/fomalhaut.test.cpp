@@ -18,6 +18,14 @@ namespace fs = std::filesystem;
 fs::path fresh_dir(const std::string& name) { return keeler_test::fresh_temp_dir("fomalhaut_" + name); }
 
 const fomalhaut::model& model_1mj() { return fomalhaut::paper_models()[2]; }
+
+/// The paper's settings scaled down: N parents over t_age in one chunk,
+/// grains over t_col.
+fomalhaut::settings scaled(std::size_t particles, double t_age, double t_col, unsigned threads) {
+  fomalhaut::settings s;
+  s.particles = particles, s.t_age = t_age, s.chunk = t_age, s.t_col = t_col, s.threads = threads;
+  return s;
+}
 }  // namespace
 
 TEST_CASE("Fomalhaut Step 1 initial conditions follow sec. 3.1.1", "[fomalhaut]") {
@@ -83,12 +91,7 @@ TEST_CASE("Fomalhaut Steps 1-4 at small scale: the 1 M_J planet puts the edge at
   // 10^6 yr than at 10^8 yr (measured with the example: 132.96 vs 133.57
   // au), so the test allows 133 +- 1.5 au. Sharpness delta (paper 0.034):
   // below 0.06, the 3 M_J model's value; the peak in the birth ring.
-  fomalhaut::settings s;
-  s.particles = 2000;
-  s.t_age = 1e6;
-  s.chunk = 1e6;
-  s.t_col = 1e4;
-  s.threads = 2;
+  const auto s = scaled(2000, 1e6, 1e4, 2);
   const auto& m = model_1mj();
   const auto dir = fresh_dir("small");
   const auto s1 = fomalhaut::run_step1(m, s, dir);
@@ -144,12 +147,8 @@ TEST_CASE("Fomalhaut resonances lie where Kepler's third law puts them and gaps 
 
 TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull and close to a with it",
           "[fomalhaut]") {
-  fomalhaut::settings s;
-  s.particles = 300;
-  s.t_age = 1e5;
-  s.chunk = 1e5;
+  auto s = scaled(300, 1e5, 1e5, 1);
   s.t_window = 2e4;
-  s.threads = 1;
   // A planet of 10^-9 M_J: Kepler orbits about the star, a constant.
   auto light = model_1mj();
   light.m_pl_mj = 1e-9;
@@ -184,10 +183,7 @@ TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull
 }
 
 TEST_CASE("Fomalhaut Step 2's record for Fig. 6 observes without changing the run", "[fomalhaut]") {
-  fomalhaut::settings s;
-  s.particles = 60;
-  s.t_col = 2000;
-  s.threads = 1;
+  const auto s = scaled(60, 1e8, 2000, 1);
   const auto& m = model_1mj();
   const auto parents = fomalhaut::parents_start(m, s);
   const auto planet = fomalhaut::planet_start(m, s);
