@@ -204,7 +204,13 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     keeler::csv_table avg;
     avg.names = {"id", "a_mean", "a", "e", "inc0", "inc", "delta_i"};
     avg.columns.assign(avg.names.size(), {});
-    std::size_t raised = 0, inside = 0, near = 0, near_raised = 0;
+    // Free eccentricities (Fig. 6): |e - e_forced(<a>)| (forced along varpi =
+    // 0, eq. ll), and the apsidal angles about the planet's (varpi = 0), of
+    // the belt's survivors (<a> < 150 au: the few scattered far out, with
+    // large e, would dominate a mean); medians overall and in two bands of
+    // <a>, to tell a dispersion that grows with M_pl from selection by survival.
+    std::vector<double> all, inner, outer;
+    std::size_t raised = 0, inside = 0, near = 0, near_raised = 0, aligned = 0;
     for (std::size_t i = 0; i < s1.survivors.size(); ++i) {
       const auto el = keeler::elements_from_state(s1.survivors.state(i), gm_star(s));
       const double i0 = inc0[std::size_t(s1.survivors.id(i))], di = el.inc - i0;
@@ -213,17 +219,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       if (mean_a[i] >= 132.0 && mean_a[i] <= 133.1) near += 1, near_raised += di > 0.0025;
       const double row[] = {double(s1.survivors.id(i)), mean_a[i], el.a, el.e, i0, el.inc, di};
       for (std::size_t q = 0; q < avg.names.size(); ++q) avg.columns[q].push_back(row[q]);
-    }
-    // Free eccentricities (Fig. 6): |e - e_forced(<a>)| (forced along varpi =
-    // 0, eq. ll), and the apsidal angles about the planet's (varpi = 0), of
-    // the belt's survivors (<a> < 150 au: the few scattered far out, with
-    // large e, would dominate a mean); medians overall and in two bands of
-    // <a>, to tell a dispersion that grows with M_pl from selection by survival.
-    std::vector<double> all, inner, outer;
-    std::size_t aligned = 0;
-    for (std::size_t i = 0; i < s1.survivors.size(); ++i) {
       if (!(mean_a[i] < 150)) continue;
-      const auto el = keeler::elements_from_state(s1.survivors.state(i), gm_star(s));
       const double varpi = std::remainder(el.Omega + el.omega, 2 * std::numbers::pi);
       const double ef = keeler::forced_eccentricity(m.a_pl, e_pl(m, s), mean_a[i]);
       const double free = std::hypot(el.e * std::cos(varpi) - ef, el.e * std::sin(varpi));

@@ -262,8 +262,8 @@ template <class I, class Observer>
 void integrate_share(I& integ, particle_batch<double>& mine, double a, double b, bool first, Observer& obs,
                      MPI_Comm comm) {
   if constexpr (std::is_same_v<std::remove_cvref_t<Observer>, no_observer>) {
-    (void)first, (void)obs, (void)comm;
-    integ.integrate(mine, a, b);
+    (void)first, (void)obs;
+    collectively(comm, [&] { integ.integrate(mine, a, b); });
   } else {
     std::vector<std::pair<double, particle_batch<double>>> seen;
     collectively(comm, [&] {
@@ -292,10 +292,7 @@ distributed_result integrate_distributed(I& integ, const particle_batch<double>&
                                          results where = results::root) {
   particle_batch<double> mine = slice(all, share_of(all.size(), rank(comm), size(comm)));
   const std::size_t before = integ.removals().size();
-  if constexpr (std::is_same_v<std::remove_cvref_t<Observer>, no_observer>)
-    collectively(comm, [&] { integ.integrate(mine, t0, t1); });
-  else
-    detail::integrate_share(integ, mine, t0, t1, true, obs, comm);
+  detail::integrate_share(integ, mine, t0, t1, true, obs, comm);
   const std::vector<removal_record<double>> fresh(integ.removals().begin() + std::ptrdiff_t(before),
                                                   integ.removals().end());
   const bool every = where == results::everywhere;
@@ -396,10 +393,7 @@ checkpointed_run<double> run_distributed(I& integ, const particle_batch<double>&
   while (done < sched.chunks && run.chunks_run < plan.max_chunks) {
     const double a = sched.end(done), b = sched.end(done + 1);
     const std::size_t before = integ.removals().size();
-    if constexpr (std::is_same_v<std::remove_cvref_t<Observer>, no_observer>)
-      collectively(comm, [&] { integ.integrate(mine, a, b); });
-    else
-      detail::integrate_share(integ, mine, a, b, done == 0, obs, comm);
+    detail::integrate_share(integ, mine, a, b, done == 0, obs, comm);
     held.insert(held.end(), integ.removals().begin() + std::ptrdiff_t(before), integ.removals().end());
     ++done, ++run.chunks_run;
     run.t = b;
