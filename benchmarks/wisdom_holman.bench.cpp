@@ -5,6 +5,14 @@
 //
 // BM_wisdom_holman_step/N          one thread, N particles
 // BM_wisdom_holman_step_threads/N  two threads
+// BM_wisdom_holman_scalar_reference/N  the same map written the plain way,
+//   one particle at a time: per step, the planet's Kepler drift, then for
+//   each particle the scalar kepler_drift about G M_star (heliocentric, as
+//   swift_whm), the kick from the planet's direct and indirect terms and
+//   the Hill-sphere and r_max checks; a latency-bound stand-in for REBOUND's
+//   WHFast (which ANCHORS.md measured at ~1.1x this kind of loop's cost on
+//   Zen 5), built with the same flags in the same run, so that the ratio
+//   BM_wisdom_holman_step / this holds on the machine at hand.
 // Counter ns_per_particle_step: wall time per particle per step.
 #include <keeler/keeler.hpp>
 
@@ -13,6 +21,8 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
+#include <vector>
 
 namespace {
 using keeler_test::anchors;
@@ -49,5 +59,43 @@ void BM_wisdom_holman_step(benchmark::State& st) { run(st, 1); }
 void BM_wisdom_holman_step_threads(benchmark::State& st) { run(st, 2); }
 
 BENCHMARK(BM_wisdom_holman_step)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+void BM_wisdom_holman_scalar_reference(benchmark::State& st) {
+  const auto start = anchors::particles(std::size_t(st.range(0)), 2026);
+  const std::size_t n = start.size();
+  const double dt = anchors::dt(), gm_s = anchors::gm_star(), gm_p = anchors::gm_planet();
+  std::vector<keeler::vec3<>> r(n), v(n);
+  std::vector<unsigned char> gone(n, 0);
+  for (std::size_t i = 0; i < n; ++i) r[i] = start.position(i), v[i] = start.velocity(i);
+  const auto p0 = anchors::planet();
+  keeler::vec3<> rp = p0.r, vp = p0.v;
+  const double hill = std::cbrt(gm_p / (3 * gm_s)) * 109.0, hill2 = hill * hill, rmax2 = 1e6;
+  constexpr int steps_per_iteration = 256;
+  double elapsed = 0, particle_steps = 0;
+  for (auto _ : st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < steps_per_iteration; ++k) {
+      benchmark::DoNotOptimize(keeler::kepler_drift(rp, vp, dt, gm_s + gm_p));
+      const keeler::vec3<> indirect = gm_p * rp / (rp.squaredNorm() * rp.norm());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (gone[i]) continue;
+        const auto res = keeler::kepler_drift(r[i], v[i], dt, gm_s);
+        if (!res.ok()) gone[i] = 1;
+        const keeler::vec3<> d = rp - r[i];
+        const double d2 = d.squaredNorm();
+        v[i] += dt * (gm_p * d / (d2 * std::sqrt(d2)) - indirect);
+        if (d2 < hill2 || r[i].squaredNorm() > rmax2) gone[i] = 1;
+      }
+    }
+    elapsed += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    particle_steps += double(n) * steps_per_iteration;
+    benchmark::ClobberMemory();
+  }
+  std::size_t left = 0;
+  for (auto g : gone) left += g == 0;
+  st.counters["ns_per_particle_step"] = elapsed / particle_steps;
+  st.counters["particles_left"] = double(left);
+}
+BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_wisdom_holman_step_threads)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace

@@ -23,6 +23,7 @@ add_executable(keeler_tests
   integrate/wisdom_holman.test.cpp
   integrate/bulirsch_stoer_parts.test.cpp
   integrate/bulirsch_stoer.test.cpp
+  integrate/bulirsch_stoer_floor.test.cpp
   integrate/planet_ephemeris.test.cpp
   integrate/integrator_contract.test.cpp
   integrate/ensemble.test.cpp

@@ -74,16 +74,17 @@ TEST_CASE("the modified midpoint is exact for a constant force and its error goe
       d.c[4][l] = d.c[5][l] = 0;
     }
   };
-  lane6 y{}, f0, za, zb, f;
+  lane6 y{}, f0;
+  bp::midpoint_work<double, W> work;
   for (std::size_t l = 0; l < W; ++l) y.c[0][l] = 1, y.c[3][l] = 0.3;
   double t[W] = {}, H[W];
   for (std::size_t l = 0; l < W; ++l) H[l] = 0.1;  // w H <= 0.13: the h^2 term dominates
   rhs(t, y, f0);
   auto error_at = [&](int n, std::size_t l) {
-    const lane6* e = bp::modified_midpoint<W>(t, H, n, y, f0, rhs, za, zb, f);
+    const lane6& d = bp::modified_midpoint<W>(t, H, n, y, f0, rhs, work);  // the increment z_n - y
     const double w = std::sqrt(w2[l]), T = H[l];
     const double x = l == 7 ? 1 + 0.3 * T - 0.75 * T * T : std::cos(w * T) + 0.3 / w * std::sin(w * T);
-    return std::abs(e->c[0][l] - x);
+    return std::abs(y.c[0][l] + d.c[0][l] - x);
   };
   CHECK(error_at(2, 7) < 4 * keeler_test::eps<double>);
   CHECK(error_at(6, 7) < 4 * keeler_test::eps<double>);
@@ -95,18 +96,37 @@ TEST_CASE("the modified midpoint is exact for a constant force and its error goe
 }
 
 TEST_CASE("the error norm scales positions by |r| and velocities by |v|", "[bulirsch_stoer_parts]") {
-  // Lane l: r = (100, 0, 0), v = (0, 1, 0); the difference hi - lo is
-  // 1e-6 in x (lane 0), 1e-6 in vz (lane 1, a component through zero:
-  // scaled by |v|, not by itself), or nothing (lane 2).
+  // Lane l starts at r = (100, 0, 0), v = (0, 1, 0); hi and lo are the
+  // step's increments, which differ by 1e-6 in x (lane 0), by 1e-6 in vz
+  // (lane 1, a component through zero: scaled by |v|, not by itself), by
+  // nothing (lane 2); in lane 3 the increment doubles r, and the scale is
+  // the end's |r| = 200, the larger of start and end.
   lane6 y0{}, hi{}, lo{};
-  for (std::size_t l = 0; l < W; ++l) y0.c[0][l] = hi.c[0][l] = lo.c[0][l] = 100, y0.c[4][l] = hi.c[4][l] = lo.c[4][l] = 1;
-  hi.c[0][0] += 1e-6;
+  for (std::size_t l = 0; l < W; ++l) y0.c[0][l] = 100, y0.c[4][l] = 1;
+  hi.c[0][0] = 1e-6;
   hi.c[5][1] = 1e-6;
+  hi.c[0][3] = 100 + 1e-6, lo.c[0][3] = 100;
   double err[W];
   bp::error_norm<W>(1e-8, 0.0, y0.data(), hi.data(), lo.data(), err);
   CHECK(err[0] == Approx(1e-6 / (1e-8 * 100)).epsilon(1e-6));
   CHECK(err[1] == Approx(1e-6 / 1e-8).epsilon(1e-9));
   CHECK(err[2] == 0);
+  CHECK(err[3] == Approx(1e-6 / (1e-8 * 200)).epsilon(1e-6));
+}
+
+TEST_CASE("the compensated sum keeps what plain addition rounds away", "[bulirsch_stoer_parts]") {
+  // 10^6 increments of 1e-10 added to 1: the plain sum loses ~1e-16 per
+  // addition (up to 1e-10 in all); the two-sum's y + c is the exact sum
+  // 1 + 1e-4 to an ulp of it, and it is exact in either order of magnitude.
+  double y = 1, c = 0, plain = 1;
+  for (int i = 0; i < 1000000; ++i) bp::compensated_add(y, c, 1e-10), plain += 1e-10;
+  const long double exact = 1.0L + 1000000.0L * (long double)1e-10;
+  CHECK(std::abs((long double)y + c - exact) < 2.3e-16L);
+  CHECK(std::abs((long double)plain - exact) > 1e-13L);
+  double small = 1e-20, cs = 0;
+  bp::compensated_add(small, cs, 1.0);
+  CHECK(small == 1.0);
+  CHECK(cs == 1e-20);
 }
 
 TEST_CASE("the controller on a known error model", "[bulirsch_stoer_parts]") {

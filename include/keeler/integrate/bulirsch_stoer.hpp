@@ -75,7 +75,7 @@ struct bulirsch_stoer_options {
   T eps_rel = T(1e-8);                  ///< relative accuracy per step
   T eps_abs = T(1e-16);                 ///< absolute floor (au, au/yr)
   unsigned threads = 1;
-  int max_columns = 8;                  ///< extrapolation columns (order up to 2 max_columns)
+  int max_columns = 5;                  ///< extrapolation columns (order up to 2 max_columns)
   std::uint64_t max_steps = 100000000;  ///< per particle
   /// For nbody_planets: how the planets are tabulated (integrate/planet_ephemeris.hpp).
   planet_ephemeris_options<T> ephemeris{};
@@ -327,7 +327,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
     std::size_t next_obs = 0;
     bool ghost = false;
     // The particle's own state while a ghost runs.
-    std::array<T, 6> saved_y{};
+    std::array<T, 6> saved_y{}, saved_yc{};
     T saved_t = T(0), saved_H = T(0);
     bs_parts::control<T> saved_ctl;
   };
@@ -341,7 +341,9 @@ struct bulirsch_stoer<System, Force, Removal>::run {
     // cache line between the cores at every column.
     bulirsch_stoer_stats st;
     workspace ws(eph);
-    lane6 y, f0, za, zb, f, ynew, start;
+    // y: the states; yc: the rounding errors of their compensated sums.
+    lane6 y, yc, f0, ynew, start;
+    bs_parts::midpoint_work<T, W> mid;
     std::array<std::array<lane6, bs_parts::max_columns + 1>, 2> rows;
     alignas(64) T t[W], H[W], err[W], beta[W];
     std::array<lane_state, W> ls;
@@ -360,7 +362,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
     auto load = [&](std::size_t l, std::size_t i) {
       const auto s = batch.state(i);
       for (int q = 0; q < 3; ++q) start.c[q][l] = s.r[q], start.c[q + 3][l] = s.v[q];
-      for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l];
+      for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l], yc.c[q][l] = T(0);
       t[l] = t0;
       beta[l] = batch.beta()[i];
       // Initial step: a small fraction of the local dynamical time r / v.
@@ -379,19 +381,19 @@ struct bulirsch_stoer<System, Force, Removal>::run {
         load(l, i);
       } else {
         ls[l].live = false, --live;
-        for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l];
+        for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l], yc.c[q][l] = T(0);
         t[l] = t0;
       }
     };
     auto enter_ghost = [&](std::size_t l) {
       lane_state& s = ls[l];
-      for (int q = 0; q < 6; ++q) s.saved_y[std::size_t(q)] = y.c[q][l];
+      for (int q = 0; q < 6; ++q) s.saved_y[std::size_t(q)] = y.c[q][l], s.saved_yc[std::size_t(q)] = yc.c[q][l];
       s.saved_t = t[l], s.saved_H = H[l], s.saved_ctl = s.ctl;
       s.ghost = true;
     };
     auto leave_ghost = [&](std::size_t l) {
       lane_state& s = ls[l];
-      for (int q = 0; q < 6; ++q) y.c[q][l] = s.saved_y[std::size_t(q)];
+      for (int q = 0; q < 6; ++q) y.c[q][l] = s.saved_y[std::size_t(q)], yc.c[q][l] = s.saved_yc[std::size_t(q)];
       t[l] = s.saved_t, H[l] = s.saved_H, s.ctl = s.saved_ctl;
       s.ghost = false;
     };
@@ -403,7 +405,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
       return;  // the other threads took every particle
     }
     for (std::size_t l = live; l < W; ++l) {  // fewer particles than lanes: idle copies of lane 0
-      for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l] = start.c[q][0];
+      for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l] = start.c[q][0], yc.c[q][l] = T(0);
       t[l] = t[0], H[l] = H[0], beta[l] = beta[0];
     }
     auto rhs = [&](const T* times, const lane6& state, lane6& deriv) { bs.rhs(eph, times, beta, state, deriv, ws); };
@@ -431,7 +433,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
         const int nj = C.seq.n[std::size_t(j)];
         auto& cur = rows[std::size_t(j & 1)];
         const auto& prev = rows[std::size_t((j + 1) & 1)];
-        cur[0] = *bs_parts::modified_midpoint<W>(t, H, nj, y, f0, rhs, za, zb, f);
+        cur[0] = bs_parts::modified_midpoint<W>(t, H, nj, y, f0, rhs, mid);
         st.rhs += pending * std::uint64_t(nj - 1), st.observation_rhs += pending_ghost * std::uint64_t(nj - 1);
         st.lane_evaluations += W * std::uint64_t(nj - 1);
         bs_parts::extrapolate<W>(j, C.seq, cur, prev);
@@ -464,7 +466,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
         }
         ++(s.ghost ? st.observation_steps : st.accepted);
         t[l] = s.clipped ? target(l) : t[l] + H[l];
-        for (int q = 0; q < 6; ++q) y.c[q][l] = ynew.c[q][l];
+        for (int q = 0; q < 6; ++q) bs_parts::compensated_add(y.c[q][l], yc.c[q][l], ynew.c[q][l]);
         H[l] = C.next_step(s.ctl);
         if (s.ghost) {
           if (s.clipped) {  // at the observed time: record, then back to the particle's own step

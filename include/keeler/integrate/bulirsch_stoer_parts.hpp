@@ -9,12 +9,18 @@
 //
 //  - modified_midpoint: Gragg's rule over a step H with n (even) substeps,
 //      z_0 = y, z_1 = y + h f(y), z_{m+1} = z_{m-1} + 2 h f(z_m), h = H/n,
-//    whose error expands in even powers of h (Gragg 1965);
-//  - extrapolate: the Aitken-Neville tableau in h^2 for Deuflhard's sequence
+//    whose error expands in even powers of h (Gragg 1965), carried as the
+//    increments d_m = z_m - y (the right-hand side is evaluated at y + d_m):
+//    rounding then falls on the increment, a fraction of the state, and not
+//    on the state itself at every substep (Hairer, Norsett & Wanner 1993,
+//    sec. II.9, on round-off; the integrator adds the extrapolated increment
+//    to the state with a compensated sum);
+//  - extrapolate: the Aitken-Neville tableau in h^2 (of the increments) for Deuflhard's sequence
 //    n_j = 2, 4, 6, ...: T_{j,m} = T_{j,m-1} + (T_{j,m-1} - T_{j-1,m-1}) / ((n_j/n_{j-m})^2 - 1);
 //  - error_norm: max over the six components of |T_jj - T_j,j-1| / scale,
 //    scale = eps_abs + eps_rel |r| for positions and eps_abs + eps_rel |v| for
-//    velocities, |r| and |v| the larger of the step's start and end (one
+//    velocities, |r| and |v| the larger of the step's start y0 and end
+//    y0 + hi (hi, lo: increments; one
 //    scale per vector: a component that passes through zero does not demand
 //    absolute accuracy of itself);
 //  - step_controller (HNW II.9, eqs. 9.25-9.30): column j proposes
@@ -81,27 +87,52 @@ void lane_axpy(T* __restrict a, const T* __restrict s, const T* __restrict b) {
     for (std::size_t l = 0; l < W; ++l) a[q * W + l] += s[l] * b[q * W + l];
 }
 
+/// out = a + b over 6 x W values.
+template <std::size_t W, class T>
+void lane_add(T* __restrict out, const T* __restrict a, const T* __restrict b) {
+  for (std::size_t i = 0; i < 6 * W; ++i) out[i] = a[i] + b[i];
+}
+
+/// y + d into (y, c) with the rounding error of each sum kept in c and
+/// carried into the next one (Knuth's two-sum, exact in any order of
+/// magnitude): the state keeps the increments' accuracy over many steps.
+template <class T>
+void compensated_add(T& y, T& c, T d) {
+  const T x = d + c;
+  const T s = y + x;
+  const T bb = s - y;
+  c = (y - (s - bb)) + (x - bb);
+  y = s;
+}
+
+/// Scratch for modified_midpoint: the two increments, the derivative, the
+/// state y + d_m, the result.
+template <class T, std::size_t W>
+struct midpoint_work {
+  lane6<T, W> za, zb, f, ys;
+};
+
 /// Gragg's modified midpoint over the lanes' steps H[l] with n substeps from
 /// (t, y) with y' = f0 at the start; rhs(times, state, derivative) is called
-/// n - 1 times. Returns a pointer to the end state (one of za, zb); f is
-/// scratch for the derivatives.
+/// n - 1 times. Returns the increment z_n - y (one of w.za, w.zb).
 template <std::size_t W, class T, class Rhs>
-const lane6<T, W>* modified_midpoint(const T* t, const T* H, int n, const lane6<T, W>& y,
-                                     const lane6<T, W>& f0, Rhs&& rhs, lane6<T, W>& za, lane6<T, W>& zb,
-                                     lane6<T, W>& f) {
+const lane6<T, W>& modified_midpoint(const T* t, const T* H, int n, const lane6<T, W>& y,
+                                     const lane6<T, W>& f0, Rhs&& rhs, midpoint_work<T, W>& w) {
   alignas(64) T h[W], h2[W], tm[W];
   for (std::size_t l = 0; l < W; ++l) h[l] = H[l] / T(n), h2[l] = T(2) * h[l];
-  lane6<T, W>* pa = &za;
-  lane6<T, W>* pb = &zb;
-  za = y;
-  lane_axpy<W>(zb.data(), y.data(), h, f0.data());
+  lane6<T, W>* pa = &w.za;
+  lane6<T, W>* pb = &w.zb;
+  w.za = lane6<T, W>{};
+  for (std::size_t q = 0; q < 6; ++q)
+    for (std::size_t l = 0; l < W; ++l) w.zb.c[q][l] = h[l] * f0.c[q][l];
   for (int m = 1; m < n; ++m) {
     for (std::size_t l = 0; l < W; ++l) tm[l] = t[l] + T(m) * h[l];
-    rhs(tm, *pb, f);
-    lane_axpy<W>(pa->data(), h2, f.data());
+    lane_add<W>(w.ys.data(), y.data(), pb->data());
+    rhs(tm, w.ys, w.f);
+    lane_axpy<W>(pa->data(), h2, w.f.data());
     std::swap(pa, pb);
   }
-  return pb;
+  return *pb;
 }
 
 /// Column j of the tableau: cur[0] must hold T_{j,0}; fills cur[1..j] from
@@ -118,8 +149,8 @@ void extrapolate(int j, const sequence<T>& seq, std::array<lane6<T, W>, Rows>& c
   }
 }
 
-/// The error norm of the tableau's last two entries hi, lo against the
-/// step's start y0 (see the header), per lane.
+/// The error norm of the tableau's last two entries hi, lo (increments)
+/// against the step's start y0 (see the header), per lane.
 template <std::size_t W, class T>
 void error_norm(T eps_rel, T eps_abs, const T* __restrict y0, const T* __restrict hi,
                 const T* __restrict lo, T* __restrict err) {
@@ -128,8 +159,9 @@ void error_norm(T eps_rel, T eps_abs, const T* __restrict y0, const T* __restric
     for (std::size_t v = 0; v < 2; ++v) {
       const T* a = y0 + 3 * v * W;
       const T* b = hi + 3 * v * W;
+      const T e0 = a[l] + b[l], e1 = a[W + l] + b[W + l], e2 = a[2 * W + l] + b[2 * W + l];
       n[2 * v] = a[l] * a[l] + a[W + l] * a[W + l] + a[2 * W + l] * a[2 * W + l];
-      n[2 * v + 1] = b[l] * b[l] + b[W + l] * b[W + l] + b[2 * W + l] * b[2 * W + l];
+      n[2 * v + 1] = e0 * e0 + e1 * e1 + e2 * e2;
     }
     const T sr = eps_abs + eps_rel * std::sqrt(std::max(n[0], n[1]));
     const T sv = eps_abs + eps_rel * std::sqrt(std::max(n[2], n[3]));
