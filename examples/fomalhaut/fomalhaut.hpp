@@ -41,6 +41,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -107,6 +108,17 @@ struct settings {
   /// averaged over samples every window_every steps.
   double t_window = 1e5;              ///< yr
   std::size_t window_every = 4;       ///< steps between samples
+  /// Sec. 3.3.2 (Fig. 9), for the 1 M_J model: beta = 0.2 and 0.4 grains
+  /// taken at t_col x these factors, and the gradual release of beta = 0.2
+  /// grains at this many times (0: not run).
+  std::vector<double> tcol_factors = {0.3, 1.0, 3.0};
+  int releases = 10;
+  /// Sec. 3.3's experiments: t_col and the gradual release (1 M_J), and
+  /// the resonant parents of sec. 3.3.3 (0.3 M_J with circular parents).
+  bool experiments = true;
+  /// Sec. 3.3.3: parents started on circular orbits (osculating e = 0: a
+  /// free eccentricity equal to the forced one) instead of forced orbits.
+  bool circular_parents = false;
 };
 
 inline double gm_star(const settings& s) { return keeler::constants::G * s.m_star; }
@@ -146,7 +158,7 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
     const double inc = s.i_max * u01();
     const double Omega = two_pi * u01();
     const double M = two_pi * u01();
-    const double e = keeler::forced_eccentricity(m.a_pl, ep, a);
+    const double e = s.circular_parents ? 0.0 : keeler::forced_eccentricity(m.a_pl, ep, a);
     const double omega = Omega > 0 ? two_pi - Omega : 0.0;  // varpi = Omega + omega = 0 (mod 2 pi)
     const auto el = keeler::orbital_elements<>::from_mean_anomaly(a, e, inc, Omega, omega, M);
     b.push_back(std::int64_t(k), keeler::state_from_elements(el, gm_star(s)));
@@ -157,18 +169,18 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
 
 // ---- one process or many ----------------------------------------------
 
-/// A chunked, checkpointed run from 0 to t1: in this process, or over the
+/// A chunked, checkpointed run from t0 to t1: in this process, or over the
 /// ranks of mpirun (fomalhaut_mpi) with the results on every rank.
 /// An observer, if given, sees the whole batch at its times (over MPI: on
 /// rank 0 only).
 template <class Integrator, class Observer = keeler::no_observer>
-keeler::checkpointed_run<> run_chunks(Integrator& integ, const keeler::particle_batch<>& start, double t1,
+keeler::checkpointed_run<> run_chunks(Integrator& integ, const keeler::particle_batch<>& start, double t0, double t1,
                                       const keeler::checkpoint_plan<>& plan, Observer&& obs = Observer{}) {
 #ifdef KEELER_FOMALHAUT_MPI
-  return keeler::mpi::run_distributed(integ, start, 0.0, t1, plan, MPI_COMM_WORLD, obs,
+  return keeler::mpi::run_distributed(integ, start, t0, t1, plan, MPI_COMM_WORLD, obs,
                                       keeler::mpi::results::everywhere);
 #else
-  return keeler::run_checkpointed(integ, start, 0.0, t1, plan, obs);
+  return keeler::run_checkpointed(integ, start, t0, t1, plan, obs);
 #endif
 }
 
@@ -232,6 +244,15 @@ inline keeler::hill_or_distance_removal<> parents_removal(const settings& s) {
 /// finds the last checkpoint and goes on from there; max_chunks limits the
 /// chunks this call computes (for tests: an interrupted run); progress
 /// prints a line about every 10% of the run with an estimate of the time left.
+// What identifies Step 1's initial conditions beyond the run's own
+// fingerprint: the seed and the planet's orbit, the belt, the Hill check,
+// and (only when set, so that earlier checkpoints stay valid) circular parents.
+inline std::vector<double> step1_fingerprint(const model& m, const settings& s) {
+  std::vector<double> f = {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)};
+  if (s.circular_parents) f.push_back(1.0);
+  return f;
+}
+
 inline step1_result run_step1(const model& m, const settings& s, const fs::path& dir,
                               std::size_t max_chunks = std::size_t(-1), bool progress = false) {
   // A chunk of whole steps (10^6 yr is 24350 steps of 15000 d exactly).
@@ -242,10 +263,10 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
   // the chunk and N; the initial conditions' seed and the planet's orbit
   // are added here.
   const auto run = run_chunks(
-      wh, parents_start(m, s), s.t_age,
+      wh, parents_start(m, s), 0.0, s.t_age,
       {.dir = dir / "step1",
        .chunk = chunk,
-       .fingerprint = {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)},
+       .fingerprint = step1_fingerprint(m, s),
        .max_chunks = max_chunks,
        .on_chunk = [&](const keeler::chunk_report<>& c) {
          // A line about every 10% of the run (and at its end): time, survivors, ETA.
@@ -351,6 +372,14 @@ struct grain_record {
   std::vector<double> trajectory;
 };
 
+/// Step 2's integrator: Bulirsch-Stoer with radiation pressure and PR drag,
+/// the planet on its fixed orbit from its state at t_age (t = 0 here).
+inline auto grain_integrator(const model& m, const settings& s, const keeler::cartesian_state<>& planet) {
+  return keeler::bulirsch_stoer(keeler::fixed_orbit_planets<>(gm_star(s), {{gm_planet(m), planet}}),
+                                {.eps_rel = s.eps, .threads = s.threads}, keeler::radiation_force<>{},
+                                keeler::hill_or_distance(s.r_max_grains));
+}
+
 /// Grains released from the parents with their positions and velocities, one
 /// per parent and beta (each grain carries its beta), integrated together
 /// for t_col with radiation pressure and PR drag and the planet on its fixed
@@ -368,9 +397,7 @@ inline keeler::particle_batch<> run_step2(const model& m, const settings& s, con
   for (std::size_t k = 0; k < beta_list.size(); ++k)
     for (std::size_t i = 0; i < parents.size(); ++i)
       grains.push_back(grain_id(parents.id(i), k), parents.state(i), beta_list[k]);
-  keeler::bulirsch_stoer bs(keeler::fixed_orbit_planets<>(gm_star(s), {{gm_planet(m), planet}}),
-                            {.eps_rel = s.eps, .threads = s.threads}, keeler::radiation_force<>{},
-                            keeler::hill_or_distance(s.r_max_grains));
+  auto bs = grain_integrator(m, s, planet);
   std::vector<double> fp = {double(s.seed), double(parents.size()), s.eps};
   fp.insert(fp.end(), beta_list.begin(), beta_list.end());
   const keeler::checkpoint_plan<> plan{.dir = dir / "step2", .chunk = s.t_col / 10, .fingerprint = fp};
@@ -384,7 +411,7 @@ inline keeler::particle_batch<> run_step2(const model& m, const settings& s, con
     const std::int64_t traced = grain_id(parents.id(0), record->beta_index);
     record->snapshot = {};
     record->trajectory.clear();
-    run = run_chunks(bs, grains, s.t_col, plan, keeler::observe_at(times, [&](double t, const keeler::particle_batch<>& p) {
+    run = run_chunks(bs, grains, 0.0, s.t_col, plan, keeler::observe_at(times, [&](double t, const keeler::particle_batch<>& p) {
                        for (std::size_t i = 0; i < p.size(); ++i) {
                          if (beta_index(p.id(i)) != record->beta_index) continue;
                          if (t == record->t_snapshot) record->snapshot.push_back(p, i);
@@ -397,7 +424,7 @@ inline keeler::particle_batch<> run_step2(const model& m, const settings& s, con
                        }
                      }));
   } else {
-    run = run_chunks(bs, grains, s.t_col, plan);
+    run = run_chunks(bs, grains, 0.0, s.t_col, plan);
   }
   if (removed) *removed = run.removals;
   return run.particles;
@@ -423,6 +450,120 @@ inline std::vector<double> surface_density(const settings& s, const keeler::part
   keeler::wire_binner<> wb(grid(s), s.segments);
   wb.add(grains, gm_star(s));
   return wb.surface_density();
+}
+
+// ---- Sec. 3.3.2: t_col and the gradual release (Fig. 9) --------------------
+
+/// Grains of one beta, one per body of `from` (ids grain_id(parent, k)).
+inline keeler::particle_batch<> release(const keeler::particle_batch<>& from, double beta, std::size_t k) {
+  keeler::particle_batch<> g;
+  g.reserve(from.size());
+  for (std::size_t i = 0; i < from.size(); ++i) g.push_back(grain_id(from.id(i), k), from.state(i), beta);
+  return g;
+}
+
+/// One leg of Step 2's integration from t0 to t1 (years after t_age) in
+/// Step 2's chunks of t_col / 10, checkpointed in dir: legs that meet at
+/// chunk boundaries give, chunk for chunk, the bits of one run over their
+/// whole span (each chunk starts from the checkpointed states), so the
+/// state at t_col of a leg to 3 t_col is Step 2's.
+inline keeler::particle_batch<> grain_leg(const model& m, const settings& s, const keeler::cartesian_state<>& planet,
+                                          const keeler::particle_batch<>& start, double t0, double t1,
+                                          const fs::path& dir) {
+  auto bs = grain_integrator(m, s, planet);
+  const keeler::checkpoint_plan<> plan{
+      .dir = dir, .chunk = s.t_col / 10, .fingerprint = {double(s.seed), double(start.size()), s.eps, t0}};
+  return run_chunks(bs, start, t0, t1, plan).particles;
+}
+
+/// The surface densities of the t_col experiment: beta = 0.2 and 0.4 grains
+/// released at t_age and taken at each of t_cols (ascending; chained legs,
+/// so the one at Step 2's t_col is Step 2's).
+struct tcol_result {
+  std::vector<double> betas, t_cols;
+  std::vector<std::vector<std::vector<double>>> density;  ///< [beta][t_col][bin]
+  std::vector<std::vector<double>> mean_a;   ///< the grains' mean osculating a (about G M (1 - beta))
+  /// Per beta: the mean a at the last t_col that the orbit-averaged PR drag
+  /// predicts from the grains at Step 2's t_col (NaN if that is the last).
+  std::vector<double> pr_predicted_mean_a;
+};
+
+inline tcol_result tcol_experiment(const model& m, const settings& s, const keeler::particle_batch<>& parents,
+                                   const keeler::cartesian_state<>& planet, const std::vector<double>& beta_list,
+                                   const std::vector<double>& t_cols, const fs::path& dir) {
+  tcol_result r{beta_list, t_cols, {}, {}, {}};
+  for (std::size_t b = 0; b < beta_list.size(); ++b) {
+    auto grains = release(parents, beta_list[b], b);
+    double t = 0;
+    r.density.emplace_back();
+    r.mean_a.emplace_back();
+    for (std::size_t k = 0; k < t_cols.size(); ++k) {
+      grains = grain_leg(m, s, planet, grains, t, t_cols[k], dir / ("beta" + std::to_string(b)) / ("leg" + std::to_string(k)));
+      t = t_cols[k];
+      r.density.back().push_back(surface_density(s, grains));
+      double sum = 0;
+      for (std::size_t i = 0; i < grains.size(); ++i)
+        sum += keeler::elements_from_state(grains.state(i), gm_star(s) * (1 - beta_list[b])).a;
+      r.mean_a.back().push_back(grains.empty() ? NAN : sum / double(grains.size()));
+      if (t == s.t_col) {
+        double rate = 0;
+        for (std::size_t i = 0; i < grains.size(); ++i) {
+          const auto el = keeler::elements_from_state(grains.state(i), gm_star(s) * (1 - beta_list[b]));
+          rate += keeler::pr_drag_da_dt(gm_star(s), beta_list[b], el.a, el.e);
+        }
+        r.pr_predicted_mean_a.push_back(grains.empty() ? NAN
+                                                       : r.mean_a.back().back() + rate / double(grains.size()) *
+                                                                                      (t_cols.back() - s.t_col));
+      }
+    }
+  }
+  return r;
+}
+
+/// The gradual release (sec. 3.3.2): release i of n at i t_col / n: the
+/// parents carried on with beta = 0 (Step 2's integrator: the same planet)
+/// to i t_col / n, the grains of beta released from them there and
+/// integrated to t_col. Returns each release's surface density at t_col
+/// (release 0 is the single release of Step 2).
+inline std::vector<std::vector<double>> gradual_release(const model& m, const settings& s,
+                                                        const keeler::particle_batch<>& parents,
+                                                        const keeler::cartesian_state<>& planet, double beta, int n,
+                                                        const fs::path& dir) {
+  std::vector<std::vector<double>> out;
+  keeler::particle_batch<> carried = parents;
+  const double dt = s.t_col / n;
+  for (int i = 0; i < n; ++i) {
+    const double t_release = i * dt;
+    if (i > 0)
+      carried = grain_leg(m, s, planet, carried, (i - 1) * dt, t_release, dir / ("parents" + std::to_string(i)));
+    const auto grains = grain_leg(m, s, planet, release(carried, beta, 0), t_release, s.t_col,
+                                  dir / ("release" + std::to_string(i)));
+    out.push_back(surface_density(s, grains));
+  }
+  return out;
+}
+
+/// The width of a profile's inner edge: from the first bin centre at which
+/// it reaches 10% of its peak to the first at which it reaches 90%
+/// (interpolated), in au; a sharper edge has a smaller width. Less sensitive
+/// to the noise of the peak bin than delta (sec. 3.3.1 compares edges by eye).
+inline double rise_width(const keeler::eccentric_grid<>& g, const std::vector<double>& f) {
+  const double peak = *std::max_element(f.begin(), f.end());
+  auto crossing = [&](double level) {
+    for (std::size_t i = 1; i < f.size(); ++i)
+      if (f[i] >= level * peak) return g.centre(i - 1) + (level * peak - f[i - 1]) / (f[i] - f[i - 1]) * g.da();
+    return g.centre(0);
+  };
+  return crossing(0.9) - crossing(0.1);
+}
+
+/// Sec. 3.3.1 (Fig. 8): the parents with the smallest time-averaged
+/// semimajor axes, <a> below 132 au for 0.3 M_J and 136 au for 10 M_J (the
+/// paper's cuts; NaN for the other models, which the figure does not show).
+inline double fig8_cut(const model& m) {
+  if (m.m_pl_mj == 0.3) return 132.0;
+  if (m.m_pl_mj == 10.0) return 136.0;
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 /// What Step 4 compares, per model.

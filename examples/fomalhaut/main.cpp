@@ -24,6 +24,7 @@
 #include <iostream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -84,7 +85,8 @@ options parse(int argc, char** argv) {
     if (k == "--help" || k == "-h") {
       std::cout << "usage: fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]\n"
                    "                 [--threads N] [--particles N] [--t-age YR] [--t-col YR]\n"
-                   "                 [--chunk YR] [--seed N] [--e-pl table|rule] [--hill-check end|step]\n";
+                   "                 [--chunk YR] [--seed N] [--e-pl table|rule] [--hill-check end|step]\n"
+                   "                 [--experiments on|off]   (sec. 3.3: on for the paper, off for quick)\n";
 #ifdef KEELER_FOMALHAUT_MPI
       MPI_Finalize();  // std::exit skips the session's destructor
 #endif
@@ -104,6 +106,7 @@ options parse(int argc, char** argv) {
     o.s.t_age = 1e6;
     o.s.chunk = 2.5e5;
     o.s.t_col = 1e4;
+    o.s.experiments = false;
   } else {
     throw keeler::invalid_input("fomalhaut: --preset = " + o.preset + " must be paper or quick");
   }
@@ -125,6 +128,9 @@ options parse(int argc, char** argv) {
       if (v != "end" && v != "step")
         throw keeler::invalid_input("fomalhaut: --hill-check = " + v + " must be end or step");
       o.s.hill_within_step = v == "step";
+    } else if (k == "--experiments") {
+      if (v != "on" && v != "off") throw keeler::invalid_input("fomalhaut: --experiments = " + v + " must be on or off");
+      o.s.experiments = v == "on";
     } else if (k == "--e-pl") {
       if (v != "table" && v != "rule") throw keeler::invalid_input("fomalhaut: --e-pl = " + v + " must be table or rule");
       o.s.use_table_e_pl = v == "table";
@@ -168,8 +174,95 @@ struct model_result {
   double free_e_inner = 0, free_e_outer = 0;  // medians for <a> in 134-136 and 138-140 au
   std::size_t belt_survivors = 0;             // survivors with <a> < 150 au
   double aligned_15 = 0;                      // the fraction of those with |varpi| <= 15 deg
+  double e_max = 0, e_forced_at_e_max = 0;    // the largest e of those at t_age, and e_forced at its <a>
+  double tau_width = 0;                       // tau's inner edge, 10% to 90% of its peak (au)
+  std::vector<keeler::beta_profile<double>> profiles;  // N_beta (Step 3)
+  std::vector<double> tau;                              // normalized to its peak
+  // Sec. 3.3.1 (Fig. 8): the parents' own surface density at t_age, all of
+  // them and those with <a> below fig8_cut (NaN: no cut for this model).
+  keeler::profile_measures<> parents_edge, parents_cut_edge;
+  double parents_width = 0, parents_cut_width = NAN, a_cut = NAN;
+  std::size_t parents_cut = 0;
+  // Sec. 3.3.2 (Fig. 9), 1 M_J only: per beta (0.2, 0.4) and t_col factor,
+  // the largest difference of the peak-normalized profile from the one at
+  // t_col, the half-maximum radius, the grains' mean a and the mean a that
+  // the orbit-averaged PR drag predicts from the t_col grains; Step 2's
+  // profile reproduced bit for bit by the leg to t_col; the gradual release.
+  bool experiments = false;
+  tcol_result tcol;
+  std::vector<std::vector<double>> tcol_largest_difference, tcol_a_half;
+  bool tcol_matches_step2 = false;
+  double gradual_largest_difference = 0, gradual_a_half = 0, single_a_half = 0;
+  double t_experiments = 0;
   double t_step1 = 0, t_step2 = 0;
 };
+
+// The peak-normalized profile.
+std::vector<double> normalized(std::vector<double> f) {
+  const double peak = *std::max_element(f.begin(), f.end());
+  if (peak > 0)
+    for (double& x : f) x /= peak;
+  return f;
+}
+double largest_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  const auto na = normalized(a), nb = normalized(b);
+  for (std::size_t i = 0; i < na.size(); ++i) d = std::max(d, std::abs(na[i] - nb[i]));
+  return d;
+}
+
+// Sec. 3.3.2's experiments (Fig. 9) for one model: t_col varied for beta =
+// 0.2 and 0.4, and the gradual release of beta = 0.2 grains.
+void run_experiments(model_result& r, const model& m, const settings& s, const fs::path& dir, const step1_result& s1,
+                     const std::vector<keeler::beta_profile<double>>& step2_profiles) {
+  const auto t0 = std::chrono::steady_clock::now();
+  r.experiments = true;
+  const std::vector<double> exp_betas = {0.2, 0.4};
+  std::vector<double> t_cols;
+  for (double f : s.tcol_factors) t_cols.push_back(f * s.t_col);
+  std::sort(t_cols.begin(), t_cols.end());
+  const auto standard = std::size_t(std::find(t_cols.begin(), t_cols.end(), s.t_col) - t_cols.begin());
+  if (standard == t_cols.size()) throw keeler::invalid_input("fomalhaut: tcol_factors must contain 1 (Step 2's t_col)");
+  r.tcol = tcol_experiment(m, s, s1.survivors, s1.planet, exp_betas, t_cols, dir / "tcol");
+  const auto g = grid(s);
+  for (std::size_t b = 0; b < exp_betas.size(); ++b) {
+    r.tcol_largest_difference.emplace_back();
+    r.tcol_a_half.emplace_back();
+    for (std::size_t k = 0; k < t_cols.size(); ++k) {
+      r.tcol_largest_difference.back().push_back(largest_difference(r.tcol.density[b][k], r.tcol.density[b][standard]));
+      r.tcol_a_half.back().push_back(keeler::measure_profile(g, r.tcol.density[b][k]).a_half);
+    }
+  }
+  // Step 2's beta = 0.2 profile, from the same chunks: the same bits.
+  for (const auto& p : step2_profiles)
+    if (p.beta == 0.2) r.tcol_matches_step2 = p.density == r.tcol.density[0][standard];
+  const auto releases = gradual_release(m, s, s1.survivors, s1.planet, 0.2, s.releases, dir / "gradual");
+  std::vector<double> sum(g.size(), 0.0);
+  for (const auto& f : releases)
+    for (std::size_t i = 0; i < g.size(); ++i) sum[i] += f[i];
+  r.gradual_largest_difference = largest_difference(sum, releases[0]);
+  r.gradual_a_half = keeler::measure_profile(g, sum).a_half;
+  r.single_a_half = keeler::measure_profile(g, releases[0]).a_half;
+  keeler::csv_table t;
+  t.names = {"a"};
+  for (double b : exp_betas)
+    for (double tc : t_cols) t.names.push_back(fmt(b, "N_beta%g") + fmt(tc, "_t%g"));
+  t.names.push_back("N_beta0.2_single");
+  t.names.push_back("N_beta0.2_gradual");
+  t.columns.assign(t.names.size(), {});
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    std::size_t q = 0;
+    t.columns[q++].push_back(g.centre(i));
+    for (std::size_t b = 0; b < exp_betas.size(); ++b)
+      for (std::size_t k = 0; k < t_cols.size(); ++k) t.columns[q++].push_back(r.tcol.density[b][k][i]);
+    t.columns[q++].push_back(releases[0][i]);
+    t.columns[q++].push_back(sum[i]);
+  }
+  on_root([&] { keeler::write_csv((dir / "tcol_profiles.csv").string(), t); });
+  r.t_experiments = seconds_since(t0);
+  std::cout << "Sec. 3.3.2: t_col x " << s.tcol_factors.size() << " and " << s.releases << " releases ("
+            << fmt(r.t_experiments, "%.1f") << " s)\n";
+}
 
 model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   model_result r;
@@ -177,7 +270,8 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   r.e_pl_used = e_pl(m, s);
   r.e_pl_rule = e_pl_from_rule(m);
   std::cout << "\n== " << m.m_pl_mj << " M_J: a_pl = " << m.a_pl << " au, e_pl = " << r.e_pl_used
-            << (s.use_table_e_pl ? " (Table 1)" : " (eq. ll rule)") << "\n";
+            << (s.use_table_e_pl ? " (Table 1)" : " (eq. ll rule)")
+            << (s.circular_parents ? ", parents on circular orbits (sec. 3.3.3)" : "") << "\n";
   // Step 1.
   auto t0 = std::chrono::steady_clock::now();
   const auto s1 = run_step1(m, s, dir, std::size_t(-1), /*progress=*/true);
@@ -227,6 +321,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       if (mean_a[i] >= 134 && mean_a[i] < 136) inner.push_back(free);
       if (mean_a[i] >= 138 && mean_a[i] < 140) outer.push_back(free);
       aligned += std::abs(varpi) <= 15 * std::numbers::pi / 180;
+      if (el.e > r.e_max) r.e_max = el.e, r.e_forced_at_e_max = ef;
     }
     const auto quantile = [](std::vector<double> v, double q) {
       if (v.empty()) return double(NAN);
@@ -252,6 +347,26 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       keeler::write_csv((dir / "parents_averaged.csv").string(), avg);
       keeler::write_csv((dir / "resonances.csv").string(), res);
     });
+    // Fig. 8: the parents' surface density, all and with <a> < the cut.
+    keeler::particle_batch<> cut;
+    r.a_cut = fig8_cut(m);
+    for (std::size_t i = 0; i < s1.survivors.size(); ++i)
+      if (mean_a[i] < r.a_cut) cut.push_back(s1.survivors, i);
+    r.parents_cut = cut.size();
+    const auto g = grid(s);
+    keeler::csv_table pp;
+    pp.names = {"a", "N_parents", "N_parents_cut"};
+    pp.columns.assign(3, {});
+    if (!s1.survivors.empty()) {
+      const auto all_density = surface_density(s, s1.survivors);
+      const auto cut_density = cut.empty() ? std::vector<double>(g.size(), 0.0) : surface_density(s, cut);
+      r.parents_edge = keeler::measure_profile(g, all_density);
+      r.parents_width = rise_width(g, all_density);
+      if (!cut.empty()) r.parents_cut_edge = keeler::measure_profile(g, cut_density), r.parents_cut_width = rise_width(g, cut_density);
+      for (std::size_t i = 0; i < g.size(); ++i)
+        for (std::size_t q = 0; const double v : {g.centre(i), all_density[i], cut_density[i]}) pp.columns[q++].push_back(v);
+    }
+    on_root([&] { keeler::write_csv((dir / "parents_profile.csv").string(), pp); });
   }
   // Steps 2 and 3: all beta in one run, then each beta's wires.
   t0 = std::chrono::steady_clock::now();
@@ -283,6 +398,9 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   const auto tau = keeler::optical_depth(profiles, s.q);
   // Step 4.
   r.edge = measure_edge(m, s, tau);
+  r.tau_width = rise_width(grid(s), tau);
+  r.profiles = profiles;
+  r.tau = normalized(tau);
   std::cout << "Step 4: half-maximum radius " << fmt(r.edge.tau.a_half, "%.2f") << " au (K05: "
             << s.a_inner_k05 << "), peak at " << fmt(r.edge.tau.a_peak, "%.2f") << " au, delta = "
             << fmt(r.edge.tau.delta, "%.3f") << ", (a_half - a_pl) / (mu^(2/7) a_pl) = "
@@ -304,10 +422,21 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     t.columns[betas.size() + 2].push_back(k05[i]);
   }
   on_root([&] { keeler::write_csv((dir / "profiles.csv").string(), t); });
+  on_root([&] {  // the planet at t_age (the frame of Figs. 1, 4 and 11)
+    keeler::csv_table pl;
+    pl.names = {"x", "y", "z", "vx", "vy", "vz"};
+    for (double v : {s1.planet.r.x(), s1.planet.r.y(), s1.planet.r.z(), s1.planet.v.x(), s1.planet.v.y(), s1.planet.v.z()})
+      pl.columns.push_back({v});
+    keeler::write_csv((dir / "planet.csv").string(), pl);
+  });
+  if (s.experiments && !s.circular_parents && m.m_pl_mj == 1.0 && !s.tcol_factors.empty() && s.releases > 0 &&
+      r.survivors > 0)
+    run_experiments(r, m, s, dir, s1, profiles);
   return r;
 }
 
-void write_summary(const fs::path& out, const options& o, const std::vector<model_result>& rs) {
+void write_summary(const fs::path& out, const options& o, const std::vector<model_result>& rs,
+                   const std::optional<model_result>& resonant) {
   keeler::csv_table t;
   t.names = {"m_pl_mj", "a_pl", "e_pl_used", "e_pl_table", "e_pl_rule", "survivors", "survivors_paper"};
   for (double b : betas) t.names.push_back(fmt(b, "grains_beta%g"));
@@ -388,6 +517,175 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
     md << "| " << r.m.m_pl_mj << " | " << r.belt_survivors << " | " << fmt(r.free_e_median, "%.4f") << " | "
        << fmt(r.free_e_q90, "%.4f") << " | " << fmt(r.free_e_inner, "%.4f") << " | " << fmt(r.free_e_outer, "%.4f")
        << " | " << fmt(100 * r.aligned_15, "%.1f") << "% |\n";
+  md << "\nThe parents' own surface density at t_age (Fig. 8, sec. 3.3.1): the inner edge of all stable parents, "
+        "and of those with the smallest <a> only (the paper's cuts: < 132 au for 0.3 M_J, < 136 au for 10 M_J). "
+        "Width: from 10% to 90% of the peak. Q06 predicts the 10 M_J edge (10/0.3)^(3/7) = 4.5 times more "
+        "diffuse; the paper finds that for the cut profiles, and not for all parents.\n\n"
+        "| M_pl (M_J) | a_half (au) | a_peak (au) | delta | width (au) | cut: <a> below (au) | parents | delta | "
+        "width (au) |\n|---|---|---|---|---|---|---|---|---|\n";
+  const model_result* low = nullptr;
+  const model_result* high = nullptr;
+  for (const auto& r : rs) {
+    if (r.m.m_pl_mj == 0.3) low = &r;
+    if (r.m.m_pl_mj == 10.0) high = &r;
+    const bool has_cut = r.parents_cut > 0;
+    md << "| " << r.m.m_pl_mj << " | " << fmt(r.parents_edge.a_half, "%.2f") << " | "
+       << fmt(r.parents_edge.a_peak, "%.2f") << " | " << fmt(r.parents_edge.delta, "%.3f") << " | "
+       << fmt(r.parents_width, "%.2f") << " | " << (std::isnan(r.a_cut) ? std::string("—") : fmt(r.a_cut, "%.0f"))
+       << " | " << (has_cut ? std::to_string(r.parents_cut) : std::string("—")) << " | "
+       << (has_cut ? fmt(r.parents_cut_edge.delta, "%.3f") : std::string("—")) << " | "
+       << (has_cut ? fmt(r.parents_cut_width, "%.2f") : std::string("—")) << " |\n";
+  }
+  if (low && high && low->parents_cut > 0 && high->parents_cut > 0)
+    md << "\n10 M_J over 0.3 M_J (Q06: 4.5): all parents delta " << fmt(high->parents_edge.delta / low->parents_edge.delta, "%.2f")
+       << "x, width " << fmt(high->parents_width / low->parents_width, "%.2f") << "x; cut delta "
+       << fmt(high->parents_cut_edge.delta / low->parents_cut_edge.delta, "%.2f") << "x, width "
+       << fmt(high->parents_cut_width / low->parents_cut_width, "%.2f") << "x.\n";
+  {
+    // The claims of sec. 3.2.1 on the profiles (Figs. 2 and 3).
+    const auto g = grid(o.s);
+    const auto k05 = keeler::k05_profile(g, o.s.a_inner_k05);
+    auto mean_over = [&](const std::vector<double>& f, double a0, double a1) {
+      double sum = 0, n = 0;
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (g.centre(i) >= a0 && g.centre(i) < a1 && !std::isnan(f[i])) sum += f[i], n += 1;
+      return n > 0 ? sum / n : NAN;
+    };
+    md << "\nThe profiles' claims (secs. 3.2.1-3.2.2, Figs. 2 and 3): delta of every N_beta (paper: for <= 1 M_J "
+          "\"comparably sharp\"), the largest difference of N_0.00625 from N_0 (peak-normalized) and the shift of its "
+          "half-maximum radius (paper: nearly identical), and tau against K05: the mean of tau / K05 over 140-158 au (K05's outer edge; paper: 10 M_J about twice K05 at 140-160 au), "
+          "the mean tau (peak 1) over 110-120 au (paper: 10 M_J's tail inside 120 au).\n\n| M_pl (M_J) |";
+    for (double b : betas) md << " delta N_" << b << " |";
+    md << " N_0.00625 - N_0 | tau / K05, 140-160 au | tau, 110-120 au |\n|---|";
+    for (std::size_t k = 0; k < betas.size(); ++k) md << "---|";
+    md << "---|---|---|\n";
+    for (const auto& r : rs) {
+      if (r.profiles.size() != betas.size()) continue;
+      md << "| " << r.m.m_pl_mj << " |";
+      for (const auto& p : r.profiles) md << " " << fmt(keeler::measure_profile(g, p.density).delta, "%.3f") << " |";
+      std::vector<double> ratio(g.size(), NAN);
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (k05[i] > 0) ratio[i] = r.tau[i] / k05[i];
+      md << " " << fmt(largest_difference(r.profiles[1].density, r.profiles[0].density), "%.3f") << ", a_half "
+         << fmt(keeler::measure_profile(g, r.profiles[1].density).a_half - keeler::measure_profile(g, r.profiles[0].density).a_half, "%+.2f")
+         << " au | "
+         << fmt(mean_over(ratio, 140, 160), "%.2f") << " | " << fmt(mean_over(r.tau, 110, 120), "%.4f") << " |\n";
+    }
+    double identical = 0;
+    std::string pair;
+    for (const auto& a : rs)
+      for (const auto& b : rs)
+        if (a.m.m_pl_mj < b.m.m_pl_mj && b.m.m_pl_mj <= 1.0 && !a.tau.empty() && !b.tau.empty()) {
+          double d = 0;
+          for (std::size_t i = 0; i < a.tau.size(); ++i) d = std::max(d, std::abs(a.tau[i] - b.tau[i]));
+          if (d >= identical) identical = d, pair = fmt(a.m.m_pl_mj, "%g") + " and " + fmt(b.m.m_pl_mj, "%g") + " M_J";
+        }
+    if (!pair.empty())
+      md << "\nThe <= 1 M_J tau profiles (paper: \"practically identical\"): the largest difference between two of "
+            "them (peak-normalized, over the grid) is "
+         << fmt(identical, "%.3f") << ", between " << pair << ".\n";
+    // Which beta carry 10 M_J's excess at 140-160 au: each term's share of tau there.
+    const model_result* ten = nullptr;
+    const model_result* one = nullptr;
+    for (const auto& r : rs) {
+      if (r.m.m_pl_mj == 10.0 && r.profiles.size() == betas.size()) ten = &r;
+      if (r.m.m_pl_mj == 1.0 && r.profiles.size() == betas.size()) one = &r;
+    }
+    if (ten && one) {
+      md << "\nEach beta's share of tau over 140-160 au, 10 M_J against 1 M_J (the terms of eq. linearcombo, "
+            "keeler::optical_depth_terms; beta = 0 carries the small-grain sum too):\n\n| |";
+      for (double b : betas) md << " " << b << " |";
+      md << "\n|---|";
+      for (std::size_t k = 0; k < betas.size(); ++k) md << "---|";
+      md << "\n";
+      for (const model_result* r : {one, ten}) {
+        const auto terms = keeler::optical_depth_terms(r->profiles, o.s.q);
+        std::vector<double> share;
+        double total = 0;
+        for (const auto& t : terms) share.push_back(mean_over(t, 140, 160)), total += share.back();
+        md << "| " << r->m.m_pl_mj << " M_J |";
+        for (std::size_t k = 0; k < betas.size(); ++k) md << " " << fmt(100 * share[k] / total, "%.1f") << "% |";
+        md << "\n";
+      }
+    }
+  }
+  for (const auto& r : rs) {
+    if (!r.experiments) continue;
+    md << "\nt_col and the gradual release (Fig. 9, sec. 3.3.2), " << r.m.m_pl_mj
+       << " M_J: grains released at t_age and taken at each t_col (paper: \"practically identical\", but for a ~1 au "
+          "inward shift of beta = 0.2 at 3x10^5 yr by PR drag). Difference: the largest over the grid of the "
+          "peak-normalized profile minus the one at t_col = "
+       << fmt(o.s.t_col, "%g") << " yr.\n\n| beta | t_col (yr) | grains | a_half (au) | largest difference | mean a (au) |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (std::size_t b = 0; b < r.tcol.betas.size(); ++b)
+      for (std::size_t k = 0; k < r.tcol.t_cols.size(); ++k) {
+        double n = 0;
+        for (double x : r.tcol.density[b][k]) n += x;
+        md << "| " << r.tcol.betas[b] << " | " << fmt(r.tcol.t_cols[k], "%g") << " | " << fmt(n, "%.4g") << " | "
+           << fmt(r.tcol_a_half[b][k], "%.2f") << " | " << fmt(r.tcol_largest_difference[b][k], "%.3f") << " | "
+           << fmt(r.tcol.mean_a[b][k], "%.2f") << " |\n";
+      }
+    md << "\n(grains: the sum of the binned surface density, in the grid's units.) ";
+    const std::size_t last = r.tcol.t_cols.size() - 1;
+    std::size_t standard = 0;
+    while (standard < last && r.tcol.t_cols[standard] != o.s.t_col) ++standard;
+    for (std::size_t b = 0; b < r.tcol.betas.size(); ++b)
+      md << "beta = " << r.tcol.betas[b] << ": from t_col to " << fmt(r.tcol.t_cols[last], "%g")
+         << " yr the mean a moved by " << fmt(r.tcol.mean_a[b][last] - r.tcol.mean_a[b][standard], "%.2f")
+         << " au (orbit-averaged PR drag, Burns et al. 1979 eq. 47, from the grains at t_col: "
+         << fmt(r.tcol.pr_predicted_mean_a[b] - r.tcol.mean_a[b][standard], "%.2f") << " au) and a_half by "
+         << fmt(r.tcol_a_half[b][last] - r.tcol_a_half[b][standard], "%.2f") << " au. ";
+    md << "The leg to t_col gives Step 2's beta = 0.2 profile " << (r.tcol_matches_step2 ? "bit for bit" : "NOT bit for bit")
+       << ".\n\nGradual release of beta = 0.2 grains at " << o.s.releases
+       << " times over t_col (the parents carried on with beta = 0 to each): the largest difference of the "
+          "peak-normalized sum from the single release "
+       << fmt(r.gradual_largest_difference, "%.3f") << " (paper: \"nearly indistinguishable\"); a_half "
+       << fmt(r.gradual_a_half, "%.2f") << " au against " << fmt(r.single_a_half, "%.2f") << " au. ("
+       << fmt(r.t_experiments, "%.1f") << " s.)\n";
+  }
+  if (resonant) {
+    const model_result& q = *resonant;
+    const model_result* standard = nullptr;
+    for (const auto& r : rs)
+      if (r.m.m_pl_mj == 0.3) standard = &r;
+    md << "\nResonant parents (Figs. 10, 11, sec. 3.3.3): the 0.3 M_J model with parents started on circular orbits "
+          "(osculating e = 0, a free eccentricity equal to the forced one): "
+       << q.survivors << " of " << o.s.particles << " stable after " << fmt(o.s.t_age, "%g") << " yr";
+    if (standard) md << " (forced start: " << standard->survivors << ")";
+    md << ". The paper's resonances (\"7:6, 6:5, 5:4, 9:7, and 4:3\"), parents with <a> within their band "
+          "against the count the band would hold at the belt's mean density:\n\n| resonance | a (au) | parents | "
+          "expected | ratio |\n|---|---|---|---|---|\n";
+    for (const auto& x : q.resonances)
+      for (auto [p, qq] : {std::pair{7, 6}, {6, 5}, {5, 4}, {9, 7}, {4, 3}})
+        if (x.p == p && x.q == qq)
+          md << "| " << p << ":" << qq << " | " << fmt(x.a, "%.1f") << " | " << fmt(x.count, "%.0f") << " | "
+             << fmt(x.expected, "%.1f") << " | " << fmt(x.expected > 0 ? x.count / x.expected : NAN, "%.2f") << " |\n";
+    // Occupied: at least 5 parents and more than 1.5 times the
+    // neighbourhood's count (here mostly empty: or than 1.5).
+    std::string full;
+    auto in_resonances = [](const model_result& x) {
+      double n = 0;
+      for (const auto& c : x.resonances) n += c.count;
+      return x.survivors ? 100 * n / double(x.survivors) : 0.0;
+    };
+    for (const auto& x : q.resonances)
+      if (x.count >= 5 && x.count > 1.5 * std::max(x.expected, 1.0))
+        full += (full.empty() ? "" : ", ") + std::to_string(x.p) + ":" + std::to_string(x.q) + " at " +
+                fmt(x.a, "%.1f") + " (" + fmt(x.count, "%.0f") + ")";
+    md << "\nAll occupied (>= 5 parents and > 1.5 times the neighbourhood's count, or 1.5): "
+       << (full.empty() ? "none" : full) << "; " << fmt(in_resonances(q), "%.1f")
+       << "% of the survivors have <a> within 0.15 au of an exterior p:q resonance (p <= 13, order <= 4)";
+    if (standard) md << " (forced start: " << fmt(in_resonances(*standard), "%.1f") << "%)";
+    md << ". The largest e of a survivor at t_age: "
+       << fmt(q.e_max, "%.3f") << ", against 2 e_forced = " << fmt(2 * q.e_forced_at_e_max, "%.3f")
+       << " at its <a> (paper: max e = 2 e_forced ~ 0.22). tau: a_half " << fmt(q.edge.tau.a_half, "%.2f")
+       << " au, delta " << fmt(q.edge.tau.delta, "%.3f") << ", edge width (10% to 90%) " << fmt(q.tau_width, "%.1f")
+       << " au";
+    if (standard)
+      md << "; the forced start: " << fmt(standard->edge.tau.a_half, "%.2f") << " au, " << fmt(standard->edge.tau.delta, "%.3f")
+         << ", " << fmt(standard->tau_width, "%.1f") << " au (paper: the resonant profile \"far too broad\")";
+    md << ". Wall time " << fmt(q.t_step1, "%.1f") << " s + " << fmt(q.t_step2, "%.1f") << " s.\n";
+  }
   md << "\nWall time: ";
   for (const auto& r : rs)
     md << r.m.m_pl_mj << " M_J " << fmt(r.t_step1, "%.1f") << " s (Step 1) + " << fmt(r.t_step2, "%.1f")
@@ -414,7 +712,14 @@ int main(int argc, char** argv) {
     for (double mass : o.masses)
       for (const auto& m : paper_models())
         if (m.m_pl_mj == mass) rs.push_back(run_model(m, o.s, o.out / fmt(mass, "M%g")));
-    on_root([&] { write_summary(o.out, o, rs); });
+    // Sec. 3.3.3 (Figs. 10, 11): the 0.3 M_J model with circular parents.
+    std::optional<model_result> resonant;
+    if (o.s.experiments && std::find(o.masses.begin(), o.masses.end(), 0.3) != o.masses.end()) {
+      settings sc = o.s;
+      sc.circular_parents = true;
+      resonant = run_model(paper_models()[1], sc, o.out / "resonant_M0.3");
+    }
+    on_root([&] { write_summary(o.out, o, rs, resonant); });
     std::cout << "\nreport: " << (o.out / "report.md").string() << "\n";
     return 0;
   } catch (const keeler::invalid_input& e) {  // a bad option: nothing was run

@@ -9,7 +9,11 @@ for 1 M_J (Fig. 2), tau for every model against K05 (Fig. 3), histograms
 of the parents' time-averaged semimajor axes with the resonances (Fig. 5,
 averaged_a.png), eccentricity vectors of parents and beta = 0.1 grains with
 one grain's trajectory (Fig. 6, eccentricity_vectors.png), the inclination
-changes (Fig. 7, inclinations.png), and
+changes (Fig. 7, inclinations.png), the parents' surface density with and
+without the <a> cut for 0.3 and 10 M_J (Fig. 8, parents_edge.png), the
+beta = 0.2 and 0.4 profiles for three t_col and the gradual release (Fig. 9,
+tcol_release.png), the resonant parents of 0.3 M_J started on circular orbits
+(Figs. 10 and 11, resonant_averaged_a_tau.png, resonant_snapshot.png), and
 the osculating a and eccentricity vectors at t_age (parents_a_e.png). Needs numpy and matplotlib (Debian: python3-numpy,
 python3-matplotlib).
 """
@@ -68,6 +72,10 @@ def main(out):
             rr = a_k05 * (1 - 0.11**2) / (1 + 0.11 * np.cos(t))
             axis.plot(rr * np.cos(t), rr * np.sin(t), "r-", lw=0.8)
         axis.plot(0, 0, "x", color="b")
+        planet_file = os.path.join(out, focus, "planet.csv")
+        if os.path.exists(planet_file):  # the planet at t_age
+            pl = read_csv(planet_file)
+            axis.plot(pl["x"], pl["y"], "o", color="r", ms=5)
         axis.set_title(f"{focus[1:]} M_J: {title}")
         axis.set_aspect("equal")
         axis.set_xlabel("x (au)")
@@ -198,6 +206,97 @@ def main(out):
     fig.tight_layout()
     fig.savefig(os.path.join(fig_dir, "eccentricity_vectors.png"), dpi=110)
     plt.close(fig)
+
+    # The parents' surface density, with and without the <a> cut (Fig. 8):
+    # 0.3 and 10 M_J, each normalized to its peak.
+    pair = [m for m in ("M0.3", "M10") if os.path.exists(os.path.join(out, m, "parents_profile.csv"))]
+    if pair:
+        fig, ax = plt.subplots(2, 1, figsize=(6.5, 7), sharex=True)
+        cuts = {"M0.3": "< 132 au", "M10": "< 136 au"}
+        for m, colour in zip(pair, ("tab:blue", "tab:red")):
+            q = read_csv(os.path.join(out, m, "parents_profile.csv"))
+            if q["N_parents_cut"].max() > 0:
+                ax[0].plot(q["a"], q["N_parents_cut"] / q["N_parents_cut"].max(), color=colour,
+                           label=f"{m[1:]} M_J, <a> {cuts[m]}")
+            ax[1].plot(q["a"], q["N_parents"] / q["N_parents"].max(), color=colour, label=f"{m[1:]} M_J, all")
+        for g in ax:
+            g.axvline(133, color="gray", lw=0.5)
+            g.set_ylabel("parents' surface density / max")
+            g.set_xlim(120, 160)
+            g.legend(fontsize=8)
+        ax[1].set_xlabel("a (au)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(fig_dir, "parents_edge.png"), dpi=110)
+        plt.close(fig)
+    # t_col and the gradual release (Fig. 9): 1 M_J.
+    path = os.path.join(out, "M1", "tcol_profiles.csv")
+    if os.path.exists(path):
+        q = read_csv(path)
+        fig, ax = plt.subplots(3, 1, figsize=(6.5, 9), sharex=True)
+        for g, beta in zip(ax[:2], ("0.2", "0.4")):
+            for name in [n for n in q if n.startswith("N_beta" + beta + "_t")]:
+                t = float(name.split("_t")[1])
+                g.plot(q["a"], q[name] / q[name].max(), label=f"t_col = {t:.0e} yr")
+            g.set_title(f"beta = {beta}, 1 M_J", fontsize=9)
+        ax[2].plot(q["a"], q["N_beta0.2_single"] / q["N_beta0.2_single"].max(), label="single release")
+        ax[2].plot(q["a"], q["N_beta0.2_gradual"] / q["N_beta0.2_gradual"].max(), "--", label="gradual release")
+        ax[2].set_title("beta = 0.2, t_col = 1e5 yr", fontsize=9)
+        for g in ax:
+            g.set_ylabel("N_beta / max")
+            g.set_xlim(100, 220)
+            g.legend(fontsize=8)
+        ax[2].set_xlabel("a (au)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(fig_dir, "tcol_release.png"), dpi=110)
+        plt.close(fig)
+    # Resonant parents (Figs. 10 and 11): 0.3 M_J with circular parents.
+    rdir = os.path.join(out, "resonant_M0.3")
+    if os.path.exists(os.path.join(rdir, "profiles.csv")):
+        avg = read_csv(os.path.join(rdir, "parents_averaged.csv"))
+        res = read_csv(os.path.join(rdir, "resonances.csv"))
+        fig, ax = plt.subplots(2, 1, figsize=(7, 7))
+        counts, _, _ = ax[0].hist(avg["a_mean"], bins=np.arange(110, 160.05, 0.1), color="k")
+        top = max(counts.max(), 1)
+        occupied = [(p, q, a) for p, q, a, n, want in zip(res["p"], res["q"], res["a"], res["count"], res["expected"])
+                    if n >= 5 and n > 1.5 * max(want, 1.0)]  # the report's rule
+        for k, (p, q, a) in enumerate(occupied):
+            ax[0].annotate(f"{int(p)}:{int(q)}", (a, (0.95 - 0.08 * (k % 3)) * top), ha="center", fontsize=7, color="r")
+        ax[0].set_xlabel("time-averaged semimajor axis (au), 0.1 au bins")
+        ax[0].set_ylabel("0.3 M_J, e0 = 0")
+        q = read_csv(os.path.join(rdir, "profiles.csv"))
+        ax[1].plot(q["a"], q["tau"], "k-", label="tau, circular start")
+        standard = os.path.join(out, "M0.3", "profiles.csv")
+        if os.path.exists(standard):
+            ax[1].plot(q["a"], read_csv(standard)["tau"], "k:", label="tau, forced start")
+        ax[1].plot(q["a"], q["k05"], "b--", label="K05")
+        ax[1].set_xlim(100, 220)
+        ax[1].set_xlabel("a (au)")
+        ax[1].set_ylabel("tau / max tau")
+        ax[1].legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(fig_dir, "resonant_averaged_a_tau.png"), dpi=110)
+        plt.close(fig)
+        # Fig. 11: parents and beta = 0.1 grains in the frame rotating with the
+        # planet (the planet on +x).
+        pl = read_csv(os.path.join(rdir, "planet.csv"))
+        phi = np.arctan2(pl["y"][0], pl["x"][0])
+        c, s_ = np.cos(-phi), np.sin(-phi)
+        fig, ax = plt.subplots(1, 2, figsize=(11, 5.5), sharex=True, sharey=True)
+        for axis, name, title in ((ax[0], "parents.npy", "resonant parents"), (ax[1], "grains_beta0.1.npy", "beta = 0.1 grains")):
+            pts = np.load(os.path.join(rdir, name))
+            x, y = c * pts[:, 1] - s_ * pts[:, 2], s_ * pts[:, 1] + c * pts[:, 2]
+            axis.plot(x, y, ",", color="k")
+            axis.plot(0, 0, "x", color="b")
+            axis.plot(np.hypot(pl["x"][0], pl["y"][0]), 0, "o", color="r", ms=5)
+            axis.set_title(f"0.3 M_J, e0 = 0: {title} (frame rotating with the planet)", fontsize=9)
+            axis.set_aspect("equal")
+            axis.set_xlabel("x (au)")
+        ax[0].set_ylabel("y (au)")
+        ax[0].set_xlim(-300, 300)
+        ax[0].set_ylim(-300, 300)
+        fig.tight_layout()
+        fig.savefig(os.path.join(fig_dir, "resonant_snapshot.png"), dpi=110)
+        plt.close(fig)
     print("figures in", fig_dir)
 
 

@@ -22,6 +22,26 @@ TEST_CASE("eq. linearcombo on synthetic profiles equals a hand computation", "[o
   CHECK(tau[2] == Approx(1 + f1 * 3 + 16 + f0 * 2).epsilon(1e-15));
 }
 
+TEST_CASE("the terms of eq. linearcombo are the hand computation's and sum to tau", "[optical_depth]") {
+  // The profiles above, out of order: each term is its profile times the
+  // hand factor, in the order given; without a beta = 0 profile the
+  // reference stands in for the small grains as one more term.
+  std::vector<keeler::beta_profile<>> p{{0.0125, {1, 5, 3}}, {0.0, {1, 4, 2}}, {0.025, {0, 2, 4}}, {0.00625, {2, 8, 1}}};
+  const auto terms = keeler::optical_depth_terms(p, 3.5);
+  REQUIRE(terms.size() == 4);
+  const double s2 = std::sqrt(2.0), f[] = {1.6 * s2, 2 * (1 + s2), 4, 1};
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t i = 0; i < 3; ++i) CHECK(terms[k][i] == Approx(f[k] * p[k].density[i]).epsilon(1e-15));
+  const auto tau = keeler::optical_depth(p, 3.5);
+  for (std::size_t i = 0; i < 3; ++i)
+    CHECK(tau[i] == Approx(terms[0][i] + terms[1][i] + terms[2][i] + terms[3][i]).epsilon(1e-15));
+  std::vector<keeler::beta_profile<>> nonzero{{0.01, {1.0, 2.0}}, {0.02, {2.0, 1.0}}};
+  const auto t2 = keeler::optical_depth_terms(nonzero, 3.5);
+  REQUIRE(t2.size() == 3);
+  CHECK(t2[2][1] == Approx((1 + s2) * 2.0).epsilon(1e-15));  // the reference (max 2) times S
+  CHECK(keeler::optical_depth(nonzero, 3.5)[0] == Approx(t2[0][0] + t2[1][0] + t2[2][0]).epsilon(1e-15));
+}
+
 TEST_CASE("the small-grain tail for other grids and q", "[optical_depth]") {
   // B = 3, q = 4: S = sum_j 3^-j = 1/2. Two nonzero bins and beta = 0.
   std::vector<keeler::beta_profile<>> p{{0.0, {1.0}}, {0.01, {1.0}}, {0.03, {1.0}}};

@@ -214,3 +214,81 @@ TEST_CASE("Fomalhaut Step 2's record for Fig. 6 observes without changing the ru
   CHECK(rec.snapshot.size() >= fomalhaut::grains_of(seen, 5).size());
   for (std::size_t i = 0; i < rec.snapshot.size(); ++i) CHECK(fomalhaut::beta_index(rec.snapshot.id(i)) == 5);
 }
+
+TEST_CASE("Fomalhaut sec. 3.3.2: t_col legs chain into Step 2 and PR drag moves the grains as averaged", "[fomalhaut]") {
+  // 400 parents at t = 0 (the experiment's machinery does not need them
+  // settled) with a from 134 au, outside the chaotic zone, t_col = 10^5 yr
+  // and 3 t_col.
+  const auto s = scaled(400, 1e8, 1e5, 2);
+  auto m = model_1mj();
+  m.a_min = 134;
+  const auto parents = fomalhaut::parents_start(m, s);
+  const auto planet = fomalhaut::planet_start(m, s);
+  // With the 1 M_J planet: the leg to t_col runs Step 2's chunks, so it
+  // gives Step 2's bits.
+  const auto r = fomalhaut::tcol_experiment(m, s, parents, planet, {0.2}, {3e4, 1e5, 3e5}, fresh_dir("tcol"));
+  const auto step2 = fomalhaut::run_step2(m, s, parents, planet, {0.2}, fresh_dir("tcol_step2"));
+  CHECK(fomalhaut::surface_density(s, step2) == r.density[0][1]);
+  // With the planet's mass 10^-9 of it: from t_col to 3 t_col the grains'
+  // mean a falls as the orbit-averaged PR drag (Burns, Lamy & Soter 1979,
+  // eq. 47) predicts from their elements at t_col, within 2% (seen within
+  // 0.3%). With the planet itself the mean moves by only 70% (beta = 0.2)
+  // and 30% (0.4) of that: the grains' pericentres lie near the planet's
+  // apocentre, and its kicks spread a by more than the drag moves it, which
+  // the report says (docs/fomalhaut.md).
+  auto light = m;
+  light.m_pl_mj *= 1e-9;
+  const auto q = fomalhaut::tcol_experiment(light, s, parents, planet, {0.2, 0.4}, {3e4, 1e5, 3e5}, fresh_dir("tcol_light"));
+  for (std::size_t b = 0; b < 2; ++b) {
+    const double shift = q.mean_a[b][2] - q.mean_a[b][1], predicted = q.pr_predicted_mean_a[b] - q.mean_a[b][1];
+    INFO("beta = " << q.betas[b] << ": mean a moved " << shift << " au, PR predicts " << predicted);
+    CHECK(predicted < -0.5);
+    CHECK(shift == Approx(predicted).epsilon(0.02));
+  }
+}
+
+TEST_CASE("Fomalhaut sec. 3.3.2: the gradual release agrees with the single release", "[fomalhaut]") {
+  // Ten releases over t_col = 10^5 yr of beta = 0.2 grains from 400
+  // parents: the summed profile and the single release put the same
+  // fraction of the grains' surface density in each 10 au band within 4
+  // binomial standard errors of 400 grains, and their half-maximum radii
+  // within 1 au. Release 0 is Step 2's run: the same bits.
+  const auto s = scaled(400, 1e8, 1e5, 2);
+  auto m = model_1mj();
+  m.a_min = 134;  // outside the chaotic zone, as the stable parents are
+  const auto parents = fomalhaut::parents_start(m, s);
+  const auto planet = fomalhaut::planet_start(m, s);
+  const auto releases = fomalhaut::gradual_release(m, s, parents, planet, 0.2, 10, fresh_dir("gradual"));
+  REQUIRE(releases.size() == 10);
+  const auto step2 = fomalhaut::run_step2(m, s, parents, planet, {0.2}, fresh_dir("gradual_step2"));
+  CHECK(fomalhaut::surface_density(s, step2) == releases[0]);
+  const auto g = fomalhaut::grid(s);
+  std::vector<double> sum(g.size(), 0.0);
+  for (const auto& f : releases)
+    for (std::size_t i = 0; i < g.size(); ++i) sum[i] += f[i];
+  auto bands = [&](const std::vector<double>& f) {
+    std::vector<double> band(12, 0.0);
+    double total = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) band[std::min<std::size_t>(11, std::size_t((g.centre(i) - 100) / 10))] += f[i], total += f[i];
+    for (double& x : band) x /= total;
+    return band;
+  };
+  const auto one = bands(releases[0]), all = bands(sum);
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    const double sigma = std::sqrt(std::max(one[k] * (1 - one[k]), 1e-4) / 400.0);
+    INFO("band " << 100 + 10 * k << " au: single " << one[k] << ", gradual " << all[k]);
+    CHECK(std::abs(one[k] - all[k]) < 4 * sigma);
+  }
+  CHECK(std::abs(keeler::measure_profile(g, sum).a_half - keeler::measure_profile(g, releases[0]).a_half) < 1.0);
+}
+
+TEST_CASE("Fomalhaut edge width: 10% to 90% of the peak on a known ramp", "[fomalhaut]") {
+  // A profile rising linearly from 0 at 110 au to 1 at 130 au, flat beyond:
+  // 10% at 112 au, 90% at 128 au, a width of 16 au (to the grid's
+  // interpolation, exact on a linear ramp).
+  fomalhaut::settings s;
+  const auto g = fomalhaut::grid(s);
+  std::vector<double> f(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) f[i] = std::clamp((g.centre(i) - 110.0) / 20.0, 0.0, 1.0);
+  CHECK(fomalhaut::rise_width(g, f) == Approx(16.0).epsilon(1e-9));
+}

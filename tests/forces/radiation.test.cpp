@@ -84,7 +84,7 @@ TEST_CASE("Poynting-Robertson drag: orbit-averaged da/dt and de/dt", "[radiation
   bs.integrate(b, 0, T);
   const auto el = keeler::elements_from_state(b.state(0), gmr);
   const double dadt = (el.a - a0) / T, dedt = (el.e - e0) / T;
-  const double dadt_th = -(eta / a0) * (2 + 3 * e0 * e0) / std::pow(1 - e0 * e0, 1.5);
+  const double dadt_th = keeler::pr_drag_da_dt(gm, beta, a0, e0);  // the same formula, from radiation.hpp
   const double dedt_th = -(5 * eta / (2 * a0 * a0)) * e0 / std::sqrt(1 - e0 * e0);
   WARN("PR drag over 10 orbits: da/dt " << dadt << " (theory " << dadt_th << "), de/dt " << dedt
        << " (theory " << dedt_th << ")");

@@ -41,11 +41,21 @@ struct beta_profile {
   std::vector<T> density;
 };
 
-/// The paper's eq. linearcombo for any log-spaced beta grid and size index
-/// q > 3. If no beta = 0 profile is given, the reference profile stands in
-/// for the grains below the reference bin.
+namespace detail {
+/// The factors of the paper's eq. linearcombo (see the header) for each
+/// profile in the order given, and the small-grain term: which profile it
+/// multiplies (the beta = 0 one, or the reference) and its factor.
 template <class T>
-std::vector<T> optical_depth(const std::vector<beta_profile<T>>& profiles, T q = T(3.5)) {
+struct linearcombo_weights {
+  std::vector<T> factor;  ///< per profile (the beta = 0 profile's includes S)
+  std::size_t tail = 0;   ///< the profile of the small-grain term
+  T tail_factor = T(0);
+  bool tail_is_extra = false;  ///< no beta = 0 profile: the reference stands in, as one more term
+  std::vector<std::size_t> nonzero;  ///< the nonzero-beta profiles by increasing beta
+};
+
+template <class T>
+linearcombo_weights<T> linearcombo(const std::vector<beta_profile<T>>& profiles, T q) {
   constexpr const char* where = "optical_depth";
   detail::require(!profiles.empty(), where, "profiles.size()", profiles.size(), "must be >= 1");
   detail::require(q > T(3), where, "q", q, "must be > 3 (the small-grain sum diverges otherwise)");
@@ -81,16 +91,53 @@ std::vector<T> optical_depth(const std::vector<beta_profile<T>>& profiles, T q =
   };
   const beta_profile<T>& ref = *nonzero.front();
   const T ref_peak = peak(ref);
-  std::vector<T> tau(n, T(0));
+  linearcombo_weights<T> w;
+  w.factor.assign(profiles.size(), T(0));
   for (const auto* p : nonzero) {
-    const T f = ref_peak / peak(*p) * std::pow(p->beta / ref.beta, q - T(3));
-    for (std::size_t i = 0; i < n; ++i) tau[i] += f * p->density[i];
+    const auto k = std::size_t(p - profiles.data());
+    w.factor[k] = ref_peak / peak(*p) * std::pow(p->beta / ref.beta, q - T(3));
+    w.nonzero.push_back(k);
   }
   const T S = T(1) / (std::pow(B, q - T(3)) - T(1));
   const beta_profile<T>& tail = zero ? *zero : ref;
-  const T f0 = ref_peak / peak(tail) * S;
-  for (std::size_t i = 0; i < n; ++i) tau[i] += f0 * tail.density[i];
+  w.tail = std::size_t(&tail - profiles.data());
+  w.tail_factor = ref_peak / peak(tail) * S;
+  w.tail_is_extra = zero == nullptr;
+  return w;
+}
+}  // namespace detail
+
+/// The paper's eq. linearcombo for any log-spaced beta grid and size index
+/// q > 3. If no beta = 0 profile is given, the reference profile stands in
+/// for the grains below the reference bin.
+template <class T>
+std::vector<T> optical_depth(const std::vector<beta_profile<T>>& profiles, T q = T(3.5)) {
+  const auto w = detail::linearcombo(profiles, q);
+  const std::size_t n = profiles.front().density.size();
+  std::vector<T> tau(n, T(0));
+  for (const std::size_t k : w.nonzero)
+    for (std::size_t i = 0; i < n; ++i) tau[i] += w.factor[k] * profiles[k].density[i];
+  for (std::size_t i = 0; i < n; ++i) tau[i] += w.tail_factor * profiles[w.tail].density[i];
   return tau;
+}
+
+/// The weighted terms of optical_depth, one per profile in the order given
+/// (N_beta times its factor; the beta = 0 profile times the small-grain
+/// factor), and, without a beta = 0 profile, one more: the reference
+/// profile standing in for the small grains. Their sum is optical_depth (to
+/// rounding: it adds them as it goes).
+template <class T>
+std::vector<std::vector<T>> optical_depth_terms(const std::vector<beta_profile<T>>& profiles, T q = T(3.5)) {
+  const auto w = detail::linearcombo(profiles, q);
+  std::vector<std::vector<T>> terms;
+  for (std::size_t k = 0; k <= profiles.size(); ++k) {
+    if (k == profiles.size() && !w.tail_is_extra) break;
+    const std::size_t src = k == profiles.size() ? w.tail : k;
+    const T f = k == profiles.size() || (k == w.tail && !w.tail_is_extra) ? w.tail_factor : w.factor[k];
+    terms.emplace_back(profiles[src].density.size());
+    for (std::size_t i = 0; i < terms.back().size(); ++i) terms.back()[i] = f * profiles[src].density[i];
+  }
+  return terms;
 }
 
 /// Peak, half-maximum radius and sharpness of a profile on a grid.

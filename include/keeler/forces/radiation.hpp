@@ -80,4 +80,15 @@ struct radiation_force {
   }
 };
 
+/// The orbit-averaged Poynting-Robertson decay of the semimajor axis (Wyatt
+/// & Whipple 1950; Burns, Lamy & Soter 1979, eq. 47) of a grain with beta
+/// on an orbit (a, e) about G M_star (1 - beta):
+/// da/dt = -(eta / a) (2 + 3 e^2) / (1 - e^2)^(3/2), eta = G M_star beta / c.
+template <class T>
+T pr_drag_da_dt(T gm_star, T beta, T a, T e) {
+  const T eta = gm_star * beta / constants::c_v<T>;
+  const T one_e2 = T(1) - e * e;
+  return -(eta / a) * (T(2) + T(3) * e * e) / (one_e2 * std::sqrt(one_e2));
+}
+
 KEELER_NAMESPACE_END
