@@ -62,9 +62,14 @@ foreach(h IN LISTS keeler_public_headers)
   configure_file(${src}.in ${src} COPYONLY)
   list(APPEND standalone_sources ${src})
 endforeach()
-add_library(keeler_standalone_headers OBJECT ${standalone_sources})
-target_link_libraries(keeler_standalone_headers PRIVATE keeler::keeler $<$<BOOL:${KEELER_WITH_MPI}>:MPI::MPI_CXX>)
-target_compile_options(keeler_standalone_headers PRIVATE -Wall -Wextra -Wpedantic -Werror)
+# (A compile-time check only: a sanitizer build, whose tests run, may leave
+# it out with -DKEELER_HEADER_CHECK=OFF.)
+option(KEELER_HEADER_CHECK "Compile every public header on its own" ON)
+if(KEELER_HEADER_CHECK)
+  add_library(keeler_standalone_headers OBJECT ${standalone_sources})
+  target_link_libraries(keeler_standalone_headers PRIVATE keeler::keeler $<$<BOOL:${KEELER_WITH_MPI}>:MPI::MPI_CXX>)
+  target_compile_options(keeler_standalone_headers PRIVATE -Wall -Wextra -Wpedantic -Werror)
+endif()
 
 # The three ways an outside project consumes keeler (find_package after
 # install, add_subdirectory, pkg-config), each built from scratch.

@@ -50,6 +50,53 @@ def elements(states, gm):
     return a, evec, inc
 
 
+def snapshots(mdir, label, corotating, path):
+    """Parents and beta = 0.1 grains of a model directory side by side, with
+    the K05 belt's edges (e = 0.11, periastron on +x), the star and the
+    planet at t_age; corotating: rotated so that the planet lies on +x."""
+    planet_file = os.path.join(mdir, "planet.csv")
+    pl = read_csv(planet_file) if os.path.exists(planet_file) else None
+    phi = np.arctan2(pl["y"][0], pl["x"][0]) if (pl is not None and corotating) else 0.0
+    c, s_ = np.cos(-phi), np.sin(-phi)
+
+    def turn(x, y):
+        return c * x - s_ * y, s_ * x + c * y
+
+    fig, ax = plt.subplots(1, 2, figsize=(11, 5.5), sharex=True, sharey=True)
+    t = np.linspace(0, 2 * np.pi, 400)
+    frame = " (frame rotating with the planet)" if corotating else ""
+    for axis, name, title in ((ax[0], "parents.npy", "parent bodies"), (ax[1], "grains_beta0.1.npy", "beta = 0.1 grains")):
+        pts = np.load(os.path.join(mdir, name))
+        axis.plot(*turn(pts[:, 1], pts[:, 2]), ",", color="k")
+        for a_k05 in (133.0, 158.0):
+            rr = a_k05 * (1 - 0.11**2) / (1 + 0.11 * np.cos(t))
+            axis.plot(*turn(rr * np.cos(t), rr * np.sin(t)), "r-", lw=0.8)
+        axis.plot(0, 0, "x", color="b")
+        if pl is not None:
+            axis.plot(*turn(pl["x"], pl["y"]), "o", color="r", ms=5)
+        axis.set_title(f"{label}: {title}{frame}", fontsize=9)
+        axis.set_aspect("equal")
+        axis.set_xlabel("x (au)")
+    ax[0].set_ylabel("y (au)")
+    ax[0].set_xlim(-300, 300)
+    ax[0].set_ylim(-300, 300)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def stacked_profiles(fig, ax, ylabel, xlim, path):
+    """Labels, limits and legends of a column of profile panels; saves it."""
+    for g in ax:
+        g.set_ylabel(ylabel)
+        g.set_xlim(*xlim)
+        g.legend(fontsize=8)
+    ax[-1].set_xlabel("a (au)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def model_dirs(out):
     dirs = [d for d in os.listdir(out) if d.startswith("M") and os.path.isdir(os.path.join(out, d))]
     return sorted(dirs, key=lambda d: float(d[1:]))
@@ -61,30 +108,8 @@ def main(out):
     models = model_dirs(out)
     focus = "M1" if "M1" in models else models[0]
 
-    # Snapshots (paper Fig. 4).
-    parents = np.load(os.path.join(out, focus, "parents.npy"))
-    grains = np.load(os.path.join(out, focus, "grains_beta0.1.npy"))
-    fig, ax = plt.subplots(1, 2, figsize=(11, 5.5), sharex=True, sharey=True)
-    t = np.linspace(0, 2 * np.pi, 400)
-    for axis, pts, title in ((ax[0], parents, "parent bodies"), (ax[1], grains, "beta = 0.1 grains")):
-        axis.plot(pts[:, 1], pts[:, 2], ",", color="k")
-        for a_k05 in (133.0, 158.0):  # K05 belt edges, e = 0.11, periastron on +x
-            rr = a_k05 * (1 - 0.11**2) / (1 + 0.11 * np.cos(t))
-            axis.plot(rr * np.cos(t), rr * np.sin(t), "r-", lw=0.8)
-        axis.plot(0, 0, "x", color="b")
-        planet_file = os.path.join(out, focus, "planet.csv")
-        if os.path.exists(planet_file):  # the planet at t_age
-            pl = read_csv(planet_file)
-            axis.plot(pl["x"], pl["y"], "o", color="r", ms=5)
-        axis.set_title(f"{focus[1:]} M_J: {title}")
-        axis.set_aspect("equal")
-        axis.set_xlabel("x (au)")
-    ax[0].set_ylabel("y (au)")
-    ax[0].set_xlim(-300, 300)
-    ax[0].set_ylim(-300, 300)
-    fig.tight_layout()
-    fig.savefig(os.path.join(fig_dir, "snapshots.png"), dpi=130)
-    plt.close(fig)
+    # Snapshots (paper Figs. 1 and 4).
+    snapshots(os.path.join(out, focus), f"{focus[1:]} M_J", False, os.path.join(fig_dir, "snapshots.png"))
 
     # N_beta and tau for the focus model (paper Fig. 5).
     p = read_csv(os.path.join(out, focus, "profiles.csv"))
@@ -221,13 +246,7 @@ def main(out):
             ax[1].plot(q["a"], q["N_parents"] / q["N_parents"].max(), color=colour, label=f"{m[1:]} M_J, all")
         for g in ax:
             g.axvline(133, color="gray", lw=0.5)
-            g.set_ylabel("parents' surface density / max")
-            g.set_xlim(120, 160)
-            g.legend(fontsize=8)
-        ax[1].set_xlabel("a (au)")
-        fig.tight_layout()
-        fig.savefig(os.path.join(fig_dir, "parents_edge.png"), dpi=110)
-        plt.close(fig)
+        stacked_profiles(fig, ax, "parents' surface density / max", (120, 160), os.path.join(fig_dir, "parents_edge.png"))
     # t_col and the gradual release (Fig. 9): 1 M_J.
     path = os.path.join(out, "M1", "tcol_profiles.csv")
     if os.path.exists(path):
@@ -241,14 +260,7 @@ def main(out):
         ax[2].plot(q["a"], q["N_beta0.2_single"] / q["N_beta0.2_single"].max(), label="single release")
         ax[2].plot(q["a"], q["N_beta0.2_gradual"] / q["N_beta0.2_gradual"].max(), "--", label="gradual release")
         ax[2].set_title("beta = 0.2, t_col = 1e5 yr", fontsize=9)
-        for g in ax:
-            g.set_ylabel("N_beta / max")
-            g.set_xlim(100, 220)
-            g.legend(fontsize=8)
-        ax[2].set_xlabel("a (au)")
-        fig.tight_layout()
-        fig.savefig(os.path.join(fig_dir, "tcol_release.png"), dpi=110)
-        plt.close(fig)
+        stacked_profiles(fig, ax, "N_beta / max", (100, 220), os.path.join(fig_dir, "tcol_release.png"))
     # Resonant parents (Figs. 10 and 11): 0.3 M_J with circular parents.
     rdir = os.path.join(out, "resonant_M0.3")
     if os.path.exists(os.path.join(rdir, "profiles.csv")):
@@ -276,27 +288,8 @@ def main(out):
         fig.tight_layout()
         fig.savefig(os.path.join(fig_dir, "resonant_averaged_a_tau.png"), dpi=110)
         plt.close(fig)
-        # Fig. 11: parents and beta = 0.1 grains in the frame rotating with the
-        # planet (the planet on +x).
-        pl = read_csv(os.path.join(rdir, "planet.csv"))
-        phi = np.arctan2(pl["y"][0], pl["x"][0])
-        c, s_ = np.cos(-phi), np.sin(-phi)
-        fig, ax = plt.subplots(1, 2, figsize=(11, 5.5), sharex=True, sharey=True)
-        for axis, name, title in ((ax[0], "parents.npy", "resonant parents"), (ax[1], "grains_beta0.1.npy", "beta = 0.1 grains")):
-            pts = np.load(os.path.join(rdir, name))
-            x, y = c * pts[:, 1] - s_ * pts[:, 2], s_ * pts[:, 1] + c * pts[:, 2]
-            axis.plot(x, y, ",", color="k")
-            axis.plot(0, 0, "x", color="b")
-            axis.plot(np.hypot(pl["x"][0], pl["y"][0]), 0, "o", color="r", ms=5)
-            axis.set_title(f"0.3 M_J, e0 = 0: {title} (frame rotating with the planet)", fontsize=9)
-            axis.set_aspect("equal")
-            axis.set_xlabel("x (au)")
-        ax[0].set_ylabel("y (au)")
-        ax[0].set_xlim(-300, 300)
-        ax[0].set_ylim(-300, 300)
-        fig.tight_layout()
-        fig.savefig(os.path.join(fig_dir, "resonant_snapshot.png"), dpi=110)
-        plt.close(fig)
+        # Fig. 11: the same in the frame rotating with the planet.
+        snapshots(rdir, "0.3 M_J, e0 = 0", True, os.path.join(fig_dir, "resonant_snapshot.png"))
     print("figures in", fig_dir)
 
 
