@@ -476,8 +476,8 @@ inline keeler::particle_batch<> grain_leg(const model& m, const settings& s, con
   return run_chunks(bs, start, t0, t1, plan).particles;
 }
 
-/// The surface densities of the t_col experiment: beta = 0.2 and 0.4 grains
-/// released at t_age and taken at each of t_cols (ascending; chained legs,
+/// The surface densities of the t_col experiment: grains of each beta
+/// (the paper: 0.2 and 0.4) released at t_age and taken at each of t_cols (ascending; chained legs,
 /// so the one at Step 2's t_col is Step 2's).
 struct tcol_result {
   std::vector<double> betas, t_cols;
@@ -501,16 +501,14 @@ inline tcol_result tcol_experiment(const model& m, const settings& s, const keel
       grains = grain_leg(m, s, planet, grains, t, t_cols[k], dir / ("beta" + std::to_string(b)) / ("leg" + std::to_string(k)));
       t = t_cols[k];
       r.density.back().push_back(surface_density(s, grains));
-      double sum = 0;
-      for (std::size_t i = 0; i < grains.size(); ++i)
-        sum += keeler::elements_from_state(grains.state(i), gm_star(s) * (1 - beta_list[b])).a;
+      double sum = 0, rate = 0;  // of a, and of the orbit-averaged PR da/dt
+      for (std::size_t i = 0; i < grains.size(); ++i) {
+        const auto el = keeler::elements_from_state(grains.state(i), gm_star(s) * (1 - beta_list[b]));
+        sum += el.a;
+        rate += keeler::pr_drag_da_dt(gm_star(s), beta_list[b], el.a, el.e);
+      }
       r.mean_a.back().push_back(grains.empty() ? NAN : sum / double(grains.size()));
       if (t == s.t_col) {
-        double rate = 0;
-        for (std::size_t i = 0; i < grains.size(); ++i) {
-          const auto el = keeler::elements_from_state(grains.state(i), gm_star(s) * (1 - beta_list[b]));
-          rate += keeler::pr_drag_da_dt(gm_star(s), beta_list[b], el.a, el.e);
-        }
         r.pr_predicted_mean_a.push_back(grains.empty() ? NAN
                                                        : r.mean_a.back().back() + rate / double(grains.size()) *
                                                                                       (t_cols.back() - s.t_col));

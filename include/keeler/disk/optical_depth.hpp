@@ -47,7 +47,7 @@ namespace detail {
 /// multiplies (the beta = 0 one, or the reference) and its factor.
 template <class T>
 struct linearcombo_weights {
-  std::vector<T> factor;  ///< per profile (the beta = 0 profile's includes S)
+  std::vector<T> factor;  ///< per profile (the beta = 0 profile's: tail_factor)
   std::size_t tail = 0;   ///< the profile of the small-grain term
   T tail_factor = T(0);
   bool tail_is_extra = false;  ///< no beta = 0 profile: the reference stands in, as one more term
@@ -103,6 +103,7 @@ linearcombo_weights<T> linearcombo(const std::vector<beta_profile<T>>& profiles,
   w.tail = std::size_t(&tail - profiles.data());
   w.tail_factor = ref_peak / peak(tail) * S;
   w.tail_is_extra = zero == nullptr;
+  if (zero) w.factor[w.tail] = w.tail_factor;
   return w;
 }
 }  // namespace detail
@@ -130,13 +131,12 @@ template <class T>
 std::vector<std::vector<T>> optical_depth_terms(const std::vector<beta_profile<T>>& profiles, T q = T(3.5)) {
   const auto w = detail::linearcombo(profiles, q);
   std::vector<std::vector<T>> terms;
-  for (std::size_t k = 0; k <= profiles.size(); ++k) {
-    if (k == profiles.size() && !w.tail_is_extra) break;
-    const std::size_t src = k == profiles.size() ? w.tail : k;
-    const T f = k == profiles.size() || (k == w.tail && !w.tail_is_extra) ? w.tail_factor : w.factor[k];
-    terms.emplace_back(profiles[src].density.size());
-    for (std::size_t i = 0; i < terms.back().size(); ++i) terms.back()[i] = f * profiles[src].density[i];
-  }
+  auto add = [&](const beta_profile<T>& p, T f) {
+    terms.emplace_back(p.density.size());
+    for (std::size_t i = 0; i < p.density.size(); ++i) terms.back()[i] = f * p.density[i];
+  };
+  for (std::size_t k = 0; k < profiles.size(); ++k) add(profiles[k], w.factor[k]);
+  if (w.tail_is_extra) add(profiles[w.tail], w.tail_factor);
   return terms;
 }
 

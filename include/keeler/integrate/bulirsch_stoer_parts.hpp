@@ -73,13 +73,6 @@ struct sequence {
   }
 };
 
-/// out = a + s * b over 6 x W values, s per lane.
-template <std::size_t W, class T>
-void lane_axpy(T* __restrict out, const T* __restrict a, const T* __restrict s, const T* __restrict b) {
-  for (std::size_t q = 0; q < 6; ++q)
-    for (std::size_t l = 0; l < W; ++l) out[q * W + l] = a[q * W + l] + s[l] * b[q * W + l];
-}
-
 /// a += s * b, in place.
 template <std::size_t W, class T>
 void lane_axpy(T* __restrict a, const T* __restrict s, const T* __restrict b) {
@@ -106,7 +99,7 @@ void compensated_add(T& y, T& c, T d) {
 }
 
 /// Scratch for modified_midpoint: the two increments, the derivative, the
-/// state y + d_m, the result.
+/// state y + d_m.
 template <class T, std::size_t W>
 struct midpoint_work {
   lane6<T, W> za, zb, f, ys;
