@@ -1,13 +1,25 @@
 add_executable(kepler_orbit kepler_orbit.cpp)
 target_link_libraries(kepler_orbit PRIVATE keeler::keeler keeler_project_options)
 
-# The Fomalhaut example (Chiang et al. 2009, Steps 1-4): examples/fomalhaut.
+# The Fomalhaut example (Chiang et al. 2009, Steps 1-4 and sec. 3.3):
+# examples/fomalhaut; a run is a TOML file (toml++) and the command line is
+# CLI11's, both header-only Debian packages (scripts/deps.sh installs them).
+find_path(KEELER_TOMLPP_INCLUDE toml++/toml.h)
+find_path(KEELER_CLI11_INCLUDE CLI/CLI.hpp)
+if(NOT KEELER_TOMLPP_INCLUDE OR NOT KEELER_CLI11_INCLUDE)
+  message(FATAL_ERROR "keeler: the examples need toml++ and CLI11 (apt-get install libtomlplusplus-dev libcli11-dev, "
+                      "or bash scripts/deps.sh), or configure with -DKEELER_BUILD_EXAMPLES=OFF")
+endif()
 add_executable(fomalhaut fomalhaut/main.cpp)
+target_include_directories(fomalhaut SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE} ${KEELER_CLI11_INCLUDE})
+target_compile_definitions(fomalhaut PRIVATE KEELER_FOMALHAUT_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fomalhaut")
 target_link_libraries(fomalhaut PRIVATE keeler::keeler keeler_project_options)
 # The same over MPI ranks (mpirun -np N fomalhaut_mpi ...): the same outputs.
 if(KEELER_WITH_MPI)
   add_executable(fomalhaut_mpi fomalhaut/main.cpp)
-  target_compile_definitions(fomalhaut_mpi PRIVATE KEELER_FOMALHAUT_MPI)
+  target_include_directories(fomalhaut_mpi SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE} ${KEELER_CLI11_INCLUDE})
+  target_compile_definitions(fomalhaut_mpi PRIVATE KEELER_FOMALHAUT_MPI
+                             KEELER_FOMALHAUT_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fomalhaut")
   target_link_libraries(fomalhaut_mpi PRIVATE keeler::mpi keeler_project_options)
 endif()
 
@@ -38,9 +50,7 @@ endif()
 # The survey example (examples/survey): a grid of models from a TOML config
 # (toml++ and CLI11, header-only Debian packages); survey_mpi shares the
 # models out to MPI ranks.
-find_path(KEELER_TOMLPP_INCLUDE toml++/toml.h)
-find_path(KEELER_CLI11_INCLUDE CLI/CLI.hpp)
-if(KEELER_TOMLPP_INCLUDE AND KEELER_CLI11_INCLUDE)
+if(TRUE)
   add_executable(survey survey/main.cpp)
   target_include_directories(survey SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE} ${KEELER_CLI11_INCLUDE})
   target_link_libraries(survey PRIVATE keeler::keeler keeler_project_options)

@@ -39,14 +39,28 @@ add_executable(keeler_tests
   io/replace_file.test.cpp
   io/checkpoint.test.cpp
   keeler.test.cpp
-  examples/fomalhaut.test.cpp)
+  examples/fomalhaut.test.cpp
+  examples/fomalhaut_config.test.cpp
+  examples/fomalhaut_calibration.test.cpp)
 target_link_libraries(keeler_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
 target_include_directories(keeler_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+# The example's run files are TOML (toml++, header-only).
+find_path(KEELER_TOMLPP_INCLUDE toml++/toml.h REQUIRED)
+target_include_directories(keeler_tests SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE})
+target_compile_definitions(keeler_tests PRIVATE KEELER_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(keeler_tests PRIVATE
   KEELER_PROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
   KEELER_PROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR}
   KEELER_PROJECT_VERSION_PATCH=${PROJECT_VERSION_PATCH})
 catch_discover_tests(keeler_tests)
+
+# The Fomalhaut calibration run for real at small scale (about a minute):
+# its own executable, label "long" (CI's sanitizer step leaves it out: under
+# ASan it would take ten).
+add_executable(keeler_long_tests main.test.cpp examples/fomalhaut_calibration_run.test.cpp)
+target_link_libraries(keeler_long_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
+target_include_directories(keeler_long_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+catch_discover_tests(keeler_long_tests PROPERTIES LABELS long TIMEOUT 900)
 
 # Every public header compiles on its own: one translation unit per header.
 file(GLOB_RECURSE keeler_public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include

@@ -30,6 +30,8 @@
 #pragma once
 
 #include <keeler/keeler.hpp>
+
+#include <boost/math/tools/roots.hpp>
 #ifdef KEELER_FOMALHAUT_MPI
 #include <keeler/parallel/mpi.hpp>
 #endif
@@ -54,15 +56,45 @@ namespace fomalhaut {
 
 namespace fs = std::filesystem;
 
-/// One of the paper's five mass models, with its Table 1 row.
+/// A further planet of a model, beyond the first (whose chaotic zone Step
+/// 4 measures the edge against): mass, orbit and where on it at t = 0.
+struct planet_spec {
+  double m_mj = 0;     ///< M_J
+  double a = 0;        ///< au
+  double e = 0;
+  double inc = 0;      ///< rad, to the reference plane (the first planet's orbit)
+  double Omega = 0;    ///< rad
+  double varpi = 0;    ///< rad, longitude of periapsis (the first planet's is 0)
+  double M = 0;        ///< rad, mean anomaly at t = 0 (0: at periastron, as the first)
+};
+
+/// A model: its first planet (on varpi = 0, at periastron at t = 0, in the
+/// reference plane) and the belt's inner edge, with the paper's numbers
+/// where it is one of Table 1's; any further planets; which of sec. 3.3's
+/// experiments it carries.
 struct model {
   double m_pl_mj;       ///< planet mass (M_J)
   double a_pl;          ///< planet semimajor axis (au), Table 1
-  double e_pl_table;    ///< planet eccentricity, Table 1
-  double a_min;         ///< parents' initial a from a_min to 140 au
-  int survivors_paper;  ///< N_tp(t = 10^8 yr), Table 1
-  std::array<int, 8> grains_paper;  ///< N_tp after t_col per beta, Table 1
+  double e_pl_table;    ///< planet eccentricity, Table 1 (a config's e)
+  double a_min;         ///< parents' initial a from a_min to settings::a_max
+  int survivors_paper = -1;         ///< N_tp(t = 10^8 yr), Table 1 (-1: not a Table 1 model)
+  std::vector<int> grains_paper{};  ///< N_tp after t_col per beta, Table 1
+  std::vector<planet_spec> others{};  ///< further planets
+  std::string name{};                 ///< output directory (empty: "M<m_pl_mj>")
+  /// Sec. 3.3.1 (Fig. 8): the parents with <a> below this (au) as well as
+  /// all (NaN: not shown; the paper: 132 au for 0.3 M_J, 136 au for 10 M_J).
+  double fig8_cut = std::numeric_limits<double>::quiet_NaN();
+  bool tcol = false;      ///< sec. 3.3.2: t_col varied and the gradual release (the paper: 1 M_J)
+  bool resonant = false;  ///< sec. 3.3.3: run again with circular parents (the paper: 0.3 M_J)
 };
+
+/// The directory of a model's outputs.
+inline std::string model_name(const model& m) {
+  if (!m.name.empty()) return m.name;
+  char b[32];
+  std::snprintf(b, sizeof b, "M%g", m.m_pl_mj);
+  return b;
+}
 
 /// Table 1 of Chiang et al. (2009).
 inline const std::array<model, 5>& paper_models() {
@@ -77,7 +109,15 @@ inline const std::array<model, 5>& paper_models() {
 }
 
 /// The paper's beta values (Step 2).
-inline constexpr std::array<double, 8> betas = {0, 0.00625, 0.0125, 0.025, 0.05, 0.1, 0.2, 0.4};
+inline const std::vector<double> paper_betas = {0, 0.00625, 0.0125, 0.025, 0.05, 0.1, 0.2, 0.4};
+
+/// The Table 1 row of a model with one planet of a Table 1 mass at its
+/// Table 1 a_pl (the rows the report compares with), or nullptr.
+inline const model* table1_row(const model& m) {
+  for (const auto& p : paper_models())
+    if (m.others.empty() && p.m_pl_mj == m.m_pl_mj && p.a_pl == m.a_pl) return &p;
+  return nullptr;
+}
 
 /// Everything a run needs besides the model (defaults: the paper's).
 struct settings {
@@ -92,13 +132,17 @@ struct settings {
   double t_col = 1e5;                 ///< yr
   double eps = 1e-8;                  ///< Bulirsch-Stoer accuracy (swift_bs's eps)
   double r_max_grains = 1e4;          ///< au
+  std::vector<double> betas = paper_betas;  ///< Step 2's beta (one grain of each per parent)
   double e_grid = 0.11, grid_a0 = 100.0, grid_a1 = 220.0, grid_da = 0.5;
   std::size_t segments = 1000;
   double q = 3.5;                     ///< Dohnanyi size index
-  double a_inner_k05 = 133.0;         ///< au
+  double a_inner_k05 = 133.0;         ///< au: the edge Step 4 compares with (and the calibration's target)
+  /// The rule for e_pl (sec. 3.1.1: eq. ll gives e_forced = 0.11 at 140.7
+  /// au, K05's belt), used where a planet's e is not given.
+  double rule_e_forced = 0.11, rule_a = 140.7;
   unsigned threads = 1;
   std::uint64_t seed = 2009;
-  bool use_table_e_pl = true;         ///< false: e_pl from eq. (ll) at 140.7 au, e = 0.11
+  bool use_table_e_pl = true;         ///< false: the first planet's e_pl from the rule (eq. ll)
   /// Step 1's Hill-sphere check: at step ends only (false), or also along
   /// each particle's straight track over the last step (true; see
   /// keeler::hill_sphere_rule's lookback), as swift checks encounters.
@@ -119,6 +163,7 @@ struct settings {
   /// Sec. 3.3.3: parents started on circular orbits (osculating e = 0: a
   /// free eccentricity equal to the forced one) instead of forced orbits.
   bool circular_parents = false;
+  bool progress = true;  ///< a line about every 10% of each long stage, with the time left
 };
 
 inline double gm_star(const settings& s) { return keeler::constants::G * s.m_star; }
@@ -128,17 +173,45 @@ inline double gm_planet(const model& m) {
 
 /// e_pl for which eq. (ll) gives e_forced = 0.11 at a = 140.7 au (the
 /// paper's stated rule; it gives values ~2% above Table 1, docs/secular.md).
-inline double e_pl_from_rule(const model& m) {
-  return keeler::planet_eccentricity_for_forced(m.a_pl, 0.11, 140.7);
+inline double e_pl_from_rule(const model& m, const settings& s = {}) {
+  return keeler::planet_eccentricity_for_forced(m.a_pl, s.rule_e_forced, s.rule_a);
 }
 inline double e_pl(const model& m, const settings& s) {
-  return s.use_table_e_pl ? m.e_pl_table : e_pl_from_rule(m);
+  return s.use_table_e_pl ? m.e_pl_table : e_pl_from_rule(m, s);
 }
 
 /// The planet at periastron, varpi_pl = 0, in the x-y plane (sec. 3.1.1).
 inline keeler::cartesian_state<> planet_start(const model& m, const settings& s) {
   return keeler::state_from_elements(keeler::orbital_elements<>{m.a_pl, e_pl(m, s), 0, 0, 0, 0},
                                      gm_star(s) + gm_planet(m));
+}
+
+/// Every planet of the model at t = 0, heliocentric: the first, then the others.
+inline std::vector<keeler::massive_body<>> planets_start(const model& m, const settings& s) {
+  std::vector<keeler::massive_body<>> out = {{gm_planet(m), planet_start(m, s)}};
+  for (const auto& p : m.others) {
+    const double gm = keeler::constants::G * p.m_mj * keeler::constants::jupiter_mass;
+    const auto el = keeler::orbital_elements<>::from_mean_anomaly(p.a, p.e, p.inc, p.Omega, p.varpi - p.Omega, p.M);
+    out.push_back({gm, keeler::state_from_elements(el, gm_star(s) + gm)});
+  }
+  return out;
+}
+
+/// The forced eccentricity and its longitude at a test particle's a
+/// (sec. 3.1.1): for one planet eq. (ll), along the planet's apse (varpi =
+/// 0); with more, Laplace-Lagrange theory of all of them at t = 0 (M&D sec.
+/// 7.8; keeler::laplace_lagrange), the planets' elements as given.
+struct forced_orbit {
+  double e = 0, varpi = 0;
+};
+inline forced_orbit forced_at(const model& m, const settings& s, double a) {
+  if (m.others.empty()) return {keeler::forced_eccentricity(m.a_pl, e_pl(m, s), a), 0.0};
+  std::vector<keeler::secular_planet<>> sp = {{m.m_pl_mj * keeler::constants::jupiter_mass, m.a_pl, e_pl(m, s)}};
+  for (const auto& p : m.others)
+    sp.push_back({p.m_mj * keeler::constants::jupiter_mass, p.a, p.e, p.varpi, p.inc, p.Omega});
+  const keeler::laplace_lagrange<> ll(s.m_star, sp);
+  const auto v = ll.forced(a, 0.0);
+  return {std::hypot(v.h, v.k), std::atan2(v.h, v.k)};
 }
 
 /// Step 1's initial test particles (sec. 3.1.1), ids 0..N-1, heliocentric.
@@ -152,14 +225,16 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
   keeler::particle_batch<> b;
   b.reserve(s.particles);
   if (inclinations) inclinations->assign(s.particles, 0.0);
-  const double ep = e_pl(m, s);
   for (std::size_t k = 0; k < s.particles; ++k) {
     const double a = m.a_min + (s.a_max - m.a_min) * u01();
     const double inc = s.i_max * u01();
     const double Omega = two_pi * u01();
     const double M = two_pi * u01();
-    const double e = s.circular_parents ? 0.0 : keeler::forced_eccentricity(m.a_pl, ep, a);
-    const double omega = Omega > 0 ? two_pi - Omega : 0.0;  // varpi = Omega + omega = 0 (mod 2 pi)
+    const auto forced = forced_at(m, s, a);
+    const double e = s.circular_parents ? 0.0 : forced.e;
+    // varpi = Omega + omega = the forced varpi (mod 2 pi; 0 for one planet)
+    double omega = Omega > 0 ? two_pi - Omega : 0.0;
+    if (forced.varpi != 0) omega = std::remainder(forced.varpi - Omega, two_pi);
     const auto el = keeler::orbital_elements<>::from_mean_anomaly(a, e, inc, Omega, omega, M);
     b.push_back(std::int64_t(k), keeler::state_from_elements(el, gm_star(s)));
     if (inclinations) (*inclinations)[k] = inc;
@@ -222,7 +297,8 @@ inline keeler::particle_batch<> read_batch(const fs::path& path) {
 
 struct step1_result {
   keeler::particle_batch<> survivors;       ///< heliocentric at t_age
-  keeler::cartesian_state<> planet;         ///< heliocentric at t_age
+  keeler::cartesian_state<> planet;         ///< the first planet, heliocentric at t_age
+  std::vector<keeler::massive_body<>> planets;  ///< all of them at t_age
   std::vector<keeler::removal_record<>> removals;
   double t = 0;                              ///< time reached (t_age)
   std::size_t chunks_run = 0;                ///< chunks computed by this call (0: all from files)
@@ -231,7 +307,7 @@ struct step1_result {
 /// The star and the planet at the start (periastron, varpi_pl = 0), to be
 /// integrated by the Wisdom-Holman map (for one planet: its Kepler orbit).
 inline keeler::nbody_planets<> planet_system(const model& m, const settings& s) {
-  return keeler::nbody_planets<>(gm_star(s), {{gm_planet(m), planet_start(m, s)}});
+  return keeler::nbody_planets<>(gm_star(s), planets_start(m, s));
 }
 
 /// Step 1's removal: the Hill sphere (at step ends, or along each step's
@@ -250,6 +326,9 @@ inline keeler::hill_or_distance_removal<> parents_removal(const settings& s) {
 inline std::vector<double> step1_fingerprint(const model& m, const settings& s) {
   std::vector<double> f = {double(s.seed), e_pl(m, s), m.a_pl, s.a_max, m.a_min, s.i_max, double(s.hill_within_step)};
   if (s.circular_parents) f.push_back(1.0);
+  for (const auto& p : m.others)  // only when there are (earlier checkpoints stay valid)
+    f.insert(f.end(), {p.m_mj, p.a, p.e, p.inc, p.Omega, p.varpi, p.M});
+  if (m.others.size() > 0 || s.m_star != 2.3) f.push_back(s.m_star);
   return f;
 }
 
@@ -271,13 +350,15 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
        .on_chunk = [&](const keeler::chunk_report<>& c) {
          // A line about every 10% of the run (and at its end): time, survivors, ETA.
          const std::uint64_t every = std::max<std::uint64_t>(1, c.chunks_total / 10);
-         if (progress && (c.chunks_done % every == 0 || c.chunks_done == c.chunks_total))
+         if (progress && s.progress && (c.chunks_done % every == 0 || c.chunks_done == c.chunks_total))
            std::printf("  Step 1: %.3g of %.3g yr, %zu parents left, %.1f s, about %.1f s to go\n", c.t, s.t_age,
                        c.particles, c.seconds, c.seconds_left);
        }});
   step1_result r;
   r.survivors = run.particles;
   r.planet = wh.system().planet(0).heliocentric;
+  for (std::size_t j = 0; j < wh.system().planets(); ++j)
+    r.planets.push_back({wh.system().planet(j).gm, wh.system().planet(j).heliocentric});
   r.removals = run.removals;
   r.t = run.t;
   r.chunks_run = run.chunks_run;
@@ -293,18 +374,56 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
 /// removed during the window is averaged over its samples until then. Step 2
 /// starts from the states at t_age, as in the paper: the window changes
 /// nothing else.
-inline std::vector<double> time_averaged_a(const model& m, const settings& s, const step1_result& s1) {
-  keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star(s), {{gm_planet(m), s1.planet}}, s1.t),
+/// A conjunction of a parent with the first planet during the window
+/// (sec. 3.3.3: resonant parents meet the planet only at special phases):
+/// the moment their longitudes coincide, interpolated between the samples.
+struct conjunction {
+  std::size_t parent = 0;   ///< index in the survivors
+  double t = 0;             ///< yr
+  double e = 0;             ///< the parent's osculating e (about G M_*)
+  double f = 0;             ///< its true anomaly, rad (0: at periastron, pi: at apoastron)
+  double separation = 0;    ///< |r - r_pl|, au
+};
+
+/// With conjunctions (one-planet models only: the planet's orbit is then a
+/// Kepler ellipse about G (M_* + M_pl)), every conjunction of a survivor
+/// with the planet during the window is recorded.
+inline std::vector<double> time_averaged_a(const settings& s, const step1_result& s1,
+                                           std::vector<conjunction>* conjunctions = nullptr) {
+  keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star(s), s1.planets, s1.t),
                            {.dt = s.dt, .threads = s.threads}, keeler::no_force{}, parents_removal(s));
   const std::size_t n = s1.survivors.size();
   std::unordered_map<std::int64_t, std::size_t> index;
   for (std::size_t i = 0; i < n; ++i) index[s1.survivors.id(i)] = i;
   std::vector<double> sum(n, 0.0), samples(n, 0.0);
-  auto sample = keeler::observe_every(double(s.window_every) * s.dt, [&](double, const keeler::particle_batch<>& p) {
+  if (conjunctions) {
+    conjunctions->clear();
+    if (s1.planets.size() != 1) conjunctions = nullptr;
+  }
+  struct last_sample {
+    double t = NAN, dlon = NAN, e = 0, f = 0, sep = 0;
+  };
+  std::vector<last_sample> last(conjunctions ? n : 0);
+  auto sample = keeler::observe_every(double(s.window_every) * s.dt, [&](double t, const keeler::particle_batch<>& p) {
+    keeler::cartesian_state<> pl = s1.planet;
+    if (conjunctions) (void)keeler::kepler_drift(pl, t - s1.t, gm_star(s) + s1.planets[0].gm);
     for (std::size_t i = 0; i < p.size(); ++i) {
       const std::size_t k = index.at(p.id(i));
-      sum[k] += keeler::elements_from_state(p.state(i), gm_star(s)).a;
+      const auto el = keeler::elements_from_state(p.state(i), gm_star(s));
+      sum[k] += el.a;
       samples[k] += 1;
+      if (!conjunctions) continue;
+      const auto st = p.state(i);
+      const double dlon = std::remainder(std::atan2(st.r.y(), st.r.x()) - std::atan2(pl.r.y(), pl.r.x()), 2 * std::numbers::pi);
+      const last_sample now{t, dlon, el.e, el.f, (st.r - pl.r).norm()};
+      const auto& was = last[k];
+      // A sign change of the longitude difference that is not its wrap at +-pi.
+      if (!std::isnan(was.dlon) && ((was.dlon < 0) != (dlon < 0)) && std::abs(dlon - was.dlon) < std::numbers::pi) {
+        const double w = was.dlon / (was.dlon - dlon);
+        const auto& near = w < 0.5 ? was : now;
+        conjunctions->push_back({k, was.t + w * (t - was.t), near.e, near.f, was.sep + w * (now.sep - was.sep)});
+      }
+      last[k] = now;
     }
   });
   auto b = s1.survivors;
@@ -373,9 +492,11 @@ struct grain_record {
 };
 
 /// Step 2's integrator: Bulirsch-Stoer with radiation pressure and PR drag,
-/// the planet on its fixed orbit from its state at t_age (t = 0 here).
-inline auto grain_integrator(const model& m, const settings& s, const keeler::cartesian_state<>& planet) {
-  return keeler::bulirsch_stoer(keeler::fixed_orbit_planets<>(gm_star(s), {{gm_planet(m), planet}}),
+/// the planets on their fixed Kepler orbits from their states at t_age (t =
+/// 0 here; with more than one planet their mutual pull over t_col is left
+/// out, as the paper leaves out the grains' pull on the planet).
+inline auto grain_integrator(const settings& s, const std::vector<keeler::massive_body<>>& planets) {
+  return keeler::bulirsch_stoer(keeler::fixed_orbit_planets<>(gm_star(s), planets),
                                 {.eps_rel = s.eps, .threads = s.threads}, keeler::radiation_force<>{},
                                 keeler::hill_or_distance(s.r_max_grains));
 }
@@ -388,8 +509,8 @@ inline auto grain_integrator(const model& m, const settings& s, const keeler::ca
 /// observer: the run's results are the same bits); only a run that computes
 /// all of Step 2 fills them (the chunks read from a checkpoint are not
 /// observed again).
-inline keeler::particle_batch<> run_step2(const model& m, const settings& s, const keeler::particle_batch<>& parents,
-                                          const keeler::cartesian_state<>& planet, const std::vector<double>& beta_list,
+inline keeler::particle_batch<> run_step2(const settings& s, const keeler::particle_batch<>& parents,
+                                          const std::vector<keeler::massive_body<>>& planets, const std::vector<double>& beta_list,
                                           const fs::path& dir, std::vector<keeler::removal_record<>>* removed = nullptr,
                                           grain_record* record = nullptr) {
   keeler::particle_batch<> grains;
@@ -397,10 +518,18 @@ inline keeler::particle_batch<> run_step2(const model& m, const settings& s, con
   for (std::size_t k = 0; k < beta_list.size(); ++k)
     for (std::size_t i = 0; i < parents.size(); ++i)
       grains.push_back(grain_id(parents.id(i), k), parents.state(i), beta_list[k]);
-  auto bs = grain_integrator(m, s, planet);
+  auto bs = grain_integrator(s, planets);
   std::vector<double> fp = {double(s.seed), double(parents.size()), s.eps};
   fp.insert(fp.end(), beta_list.begin(), beta_list.end());
-  const keeler::checkpoint_plan<> plan{.dir = dir / "step2", .chunk = s.t_col / 10, .fingerprint = fp};
+  const keeler::checkpoint_plan<> plan{
+      .dir = dir / "step2",
+      .chunk = s.t_col / 10,
+      .fingerprint = fp,
+      .on_chunk = [&](const keeler::chunk_report<>& c) {  // every chunk (10% of t_col): time, grains, ETA
+        if (s.progress)
+          std::printf("  Step 2: %.3g of %.3g yr, %zu grains left, %.1f s, about %.1f s to go\n", c.t, s.t_col,
+                      c.particles, c.seconds, c.seconds_left);
+      }};
   keeler::checkpointed_run<> run;
   if (record && !parents.empty()) {
     std::vector<double> times;
@@ -467,10 +596,10 @@ inline keeler::particle_batch<> release(const keeler::particle_batch<>& from, do
 /// chunk boundaries give, chunk for chunk, the bits of one run over their
 /// whole span (each chunk starts from the checkpointed states), so the
 /// state at t_col of a leg to 3 t_col is Step 2's.
-inline keeler::particle_batch<> grain_leg(const model& m, const settings& s, const keeler::cartesian_state<>& planet,
+inline keeler::particle_batch<> grain_leg(const settings& s, const std::vector<keeler::massive_body<>>& planets,
                                           const keeler::particle_batch<>& start, double t0, double t1,
                                           const fs::path& dir) {
-  auto bs = grain_integrator(m, s, planet);
+  auto bs = grain_integrator(s, planets);
   const keeler::checkpoint_plan<> plan{
       .dir = dir, .chunk = s.t_col / 10, .fingerprint = {double(s.seed), double(start.size()), s.eps, t0}};
   return run_chunks(bs, start, t0, t1, plan).particles;
@@ -488,8 +617,8 @@ struct tcol_result {
   std::vector<double> pr_predicted_mean_a;
 };
 
-inline tcol_result tcol_experiment(const model& m, const settings& s, const keeler::particle_batch<>& parents,
-                                   const keeler::cartesian_state<>& planet, const std::vector<double>& beta_list,
+inline tcol_result tcol_experiment(const settings& s, const keeler::particle_batch<>& parents,
+                                   const std::vector<keeler::massive_body<>>& planets, const std::vector<double>& beta_list,
                                    const std::vector<double>& t_cols, const fs::path& dir) {
   tcol_result r{beta_list, t_cols, {}, {}, {}};
   for (std::size_t b = 0; b < beta_list.size(); ++b) {
@@ -498,7 +627,7 @@ inline tcol_result tcol_experiment(const model& m, const settings& s, const keel
     r.density.emplace_back();
     r.mean_a.emplace_back();
     for (std::size_t k = 0; k < t_cols.size(); ++k) {
-      grains = grain_leg(m, s, planet, grains, t, t_cols[k], dir / ("beta" + std::to_string(b)) / ("leg" + std::to_string(k)));
+      grains = grain_leg(s, planets, grains, t, t_cols[k], dir / ("beta" + std::to_string(b)) / ("leg" + std::to_string(k)));
       t = t_cols[k];
       r.density.back().push_back(surface_density(s, grains));
       double sum = 0, rate = 0;  // of a, and of the orbit-averaged PR da/dt
@@ -523,9 +652,9 @@ inline tcol_result tcol_experiment(const model& m, const settings& s, const keel
 /// to i t_col / n, the grains of beta released from them there and
 /// integrated to t_col. Returns each release's surface density at t_col
 /// (release 0 is the single release of Step 2).
-inline std::vector<std::vector<double>> gradual_release(const model& m, const settings& s,
+inline std::vector<std::vector<double>> gradual_release(const settings& s,
                                                         const keeler::particle_batch<>& parents,
-                                                        const keeler::cartesian_state<>& planet, double beta, int n,
+                                                        const std::vector<keeler::massive_body<>>& planets, double beta, int n,
                                                         const fs::path& dir) {
   std::vector<std::vector<double>> out;
   keeler::particle_batch<> carried = parents;
@@ -533,8 +662,8 @@ inline std::vector<std::vector<double>> gradual_release(const model& m, const se
   for (int i = 0; i < n; ++i) {
     const double t_release = i * dt;
     if (i > 0)
-      carried = grain_leg(m, s, planet, carried, (i - 1) * dt, t_release, dir / ("parents" + std::to_string(i)));
-    const auto grains = grain_leg(m, s, planet, release(carried, beta, 0), t_release, s.t_col,
+      carried = grain_leg(s, planets, carried, (i - 1) * dt, t_release, dir / ("parents" + std::to_string(i)));
+    const auto grains = grain_leg(s, planets, release(carried, beta, 0), t_release, s.t_col,
                                   dir / ("release" + std::to_string(i)));
     out.push_back(surface_density(s, grains));
   }
@@ -555,15 +684,6 @@ inline double rise_width(const keeler::eccentric_grid<>& g, const std::vector<do
   return crossing(0.9) - crossing(0.1);
 }
 
-/// Sec. 3.3.1 (Fig. 8): the parents with the smallest time-averaged
-/// semimajor axes, <a> below 132 au for 0.3 M_J and 136 au for 10 M_J (the
-/// paper's cuts; NaN for the other models, which the figure does not show).
-inline double fig8_cut(const model& m) {
-  if (m.m_pl_mj == 0.3) return 132.0;
-  if (m.m_pl_mj == 10.0) return 136.0;
-  return std::numeric_limits<double>::quiet_NaN();
-}
-
 /// What Step 4 compares, per model.
 struct edge_measures {
   keeler::profile_measures<> tau;  ///< peak, a_half, delta
@@ -580,6 +700,170 @@ inline edge_measures measure_edge(const model& m, const settings& s, const std::
   e.hill_separation = (e.tau.a_half - m.a_pl) / (std::cbrt(mu / 3) * m.a_pl);
   e.apocentre = m.a_pl * (1 + e_pl(m, s));
   return e;
+}
+
+
+// ---- Calibration: a_pl tuned until the edge is at 133 au (sec. 3.2.2) -------
+
+/// Steps 1-4 reduced to what the calibration needs: the number of stable
+/// parents and the half-maximum radius of tau (Step 2 for every beta of the
+/// paper, eq. linearcombo). Checkpointed in dir like run_model's steps.
+struct edge_run {
+  std::size_t survivors = 0;
+  double a_half = 0;
+  /// The standard deviation of a_half over bootstrap resamples of the
+  /// parents (each parent's grains, all beta, drawn together; NaN without).
+  double a_half_sd = NAN;
+};
+
+/// Steps 1-4 of model m; with bootstrap > 0, also the spread that the finite
+/// number of parents gives a_half: the survivors drawn with replacement
+/// (keeler::uniform, the same draws everywhere) `bootstrap` times, each
+/// draw's tau measured (Efron & Tibshirani 1993, ch. 6).
+inline edge_run edge_of(const model& m, const settings& s, const fs::path& dir, int bootstrap = 0) {
+  const auto s1 = run_step1(m, s, dir, std::size_t(-1), /*progress=*/true);  // lines if s.progress
+  const std::vector<double>& beta_list = s.betas;
+  const auto all = run_step2(s, s1.survivors, s1.planets, beta_list, dir);
+  std::vector<keeler::beta_profile<double>> profiles;
+  for (std::size_t k = 0; k < beta_list.size(); ++k) profiles.push_back({beta_list[k], surface_density(s, grains_of(all, k))});
+  edge_run r{s1.survivors.size(), keeler::measure_profile(grid(s), keeler::optical_depth(profiles, s.q)).a_half, NAN};
+  const std::size_t n = s1.survivors.size();
+  if (bootstrap <= 0 || n < 2) return r;
+  std::unordered_map<std::int64_t, std::size_t> parent;
+  for (std::size_t i = 0; i < n; ++i) parent[s1.survivors.id(i)] = i;
+  std::vector<std::size_t> owner(all.size());
+  std::vector<keeler::orbital_elements<>> wires(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    owner[i] = parent.at(all.id(i) / 100);  // grain_id: parent id * 100 + beta index
+    wires[i] = keeler::grain_elements(all, i, gm_star(s));
+  }
+  std::mt19937_64 rng(s.seed ^ 0xb0075ull);
+  double sum = 0, sum2 = 0;
+  for (int b = 0; b < bootstrap; ++b) {
+    std::vector<double> count(n, 0.0);
+    for (std::size_t j = 0; j < n; ++j) count[std::min(n - 1, std::size_t(keeler::uniform(rng, 0.0, double(n))))] += 1;
+    std::vector<keeler::beta_profile<double>> drawn;
+    for (std::size_t k = 0; k < beta_list.size(); ++k) {
+      keeler::wire_binner<> wb(grid(s), s.segments);
+      for (std::size_t i = 0; i < all.size(); ++i)
+        if (beta_index(all.id(i)) == k && count[owner[i]] > 0) wb.add(wires[i], count[owner[i]]);
+      drawn.push_back({beta_list[k], wb.surface_density()});
+    }
+    const double a = keeler::measure_profile(grid(s), keeler::optical_depth(drawn, s.q)).a_half;
+    sum += a, sum2 += a * a;
+  }
+  const double mean = sum / bootstrap;
+  r.a_half_sd = std::sqrt(std::max(0.0, (sum2 - bootstrap * mean * mean) / (bootstrap - 1)));
+  return r;
+}
+
+/// One evaluation of the calibration: a trial a_pl, the e_pl used there,
+/// and the edge it gave.
+struct calibration_trial {
+  double a_pl = 0, e_pl = 0, a_half = 0;
+  double a_half_sd = NAN;  ///< bootstrap spread of a_half (edge_run)
+  std::size_t survivors = 0;
+};
+
+struct calibration_result {
+  double a_pl = NAN;        ///< the root: the middle of the last bracket
+  double lo = NAN, hi = NAN;  ///< the last bracket (a_half - target changes sign in it)
+  /// The spread of the root that the parents' finite number gives: the
+  /// bootstrap spread of a_half at the trial nearest the root over the slope
+  /// a_half / a_pl (the chaotic zone, and with it the edge, scales with a_pl).
+  double a_pl_sd = NAN;
+  std::vector<calibration_trial> trials;  ///< in the order evaluated
+};
+
+/// The root of a_half(a_pl) = target by Boost.Math's toms748_solve (Alefeld,
+/// Potra & Shi 1995: bracketing, so a noisy a_half cannot send it off).
+/// The bracket is found first: from guess and guess + step (toward the
+/// target, on the assumption that a_half grows with a_pl: the chaotic zone
+/// scales with a_pl), moving by step until the sign changes; then toms748
+/// narrows it to `tolerance` au. evaluate(a_pl) returns a calibration_trial;
+/// at most max_evaluations calls. A bracket not found throws, naming the
+/// range tried.
+template <class Evaluate>
+calibration_result calibrate_a_pl(Evaluate&& evaluate, double target, double guess, double step, double tolerance,
+                                  int max_evaluations = 12) {
+  keeler::detail::require(step > 0, "calibrate_a_pl", "step", step, "must be > 0 (au)");
+  keeler::detail::require(tolerance > 0, "calibrate_a_pl", "tolerance", tolerance, "must be > 0 (au)");
+  calibration_result r;
+  auto f = [&](double a) {
+    if (int(r.trials.size()) >= max_evaluations)
+      throw keeler::numerical_failure("calibrate_a_pl: no root to " + std::to_string(tolerance) + " au within " +
+                                      std::to_string(max_evaluations) + " evaluations");
+    r.trials.push_back(evaluate(a));
+    return r.trials.back().a_half - target;
+  };
+  double a0 = guess, f0 = f(a0);
+  if (f0 == 0) {
+    r.a_pl = r.lo = r.hi = a0;
+    return r;
+  }
+  const double dir = f0 < 0 ? 1.0 : -1.0;  // a_half below the target: move the planet out
+  double a1 = a0 + dir * step, f1 = f(a1);
+  while (f1 * f0 > 0) {
+    a0 = a1, f0 = f1;
+    a1 = a0 + dir * step;
+    f1 = f(a1);
+  }
+  double lo = std::min(a0, a1), hi = std::max(a0, a1);
+  double flo = lo == a0 ? f0 : f1, fhi = lo == a0 ? f1 : f0;
+  if (flo == 0 || fhi == 0) {
+    r.a_pl = r.lo = r.hi = flo == 0 ? lo : hi;
+    return r;
+  }
+  std::uintmax_t iterations = std::uintmax_t(std::max(1, max_evaluations - int(r.trials.size())));
+  const auto [l, h] = boost::math::tools::toms748_solve(
+      f, lo, hi, flo, fhi, [tolerance](double x, double y) { return std::abs(y - x) <= tolerance; }, iterations);
+  r.lo = l, r.hi = h, r.a_pl = (l + h) / 2;
+  const calibration_trial* near = &r.trials.front();
+  for (const auto& x : r.trials)
+    if (std::abs(x.a_pl - r.a_pl) < std::abs(near->a_pl - r.a_pl)) near = &x;
+  r.a_pl_sd = near->a_half_sd * near->a_pl / near->a_half;
+  return r;
+}
+
+/// e_pl at a trial a_pl: eq. (ll)'s rule (e_forced = 0.11 at 140.7 au),
+/// scaled by Table 1's e_pl over the rule's at Table 1's a_pl, so that the
+/// trial at Table 1's a_pl has Table 1's e_pl (the table's values lie ~2%
+/// below the rule's, docs/secular.md); `rule_only`: the rule itself.
+inline double calibration_e_pl(const model& m, const settings& s, double a_pl, bool rule_only) {
+  model trial = m;
+  trial.a_pl = a_pl;
+  const double rule = e_pl_from_rule(trial, s);
+  return rule_only ? rule : rule * m.e_pl_table / e_pl_from_rule(m, s);
+}
+
+/// How the calibration searches (a config's [calibration] table).
+struct calibration_options {
+  int seeds = 2;            ///< seeds from settings::seed on, one calibration each
+  double step = 1.0;        ///< au: the first trial's distance from the model's a_pl
+  double tolerance = 0.25;  ///< au: the final bracket's width
+  int bootstrap = 40;       ///< resamples of the parents for a_half's spread
+  bool rule_only = false;   ///< e_pl from eq. (ll)'s rule itself (not scaled to Table 1's)
+  double guess = NAN;       ///< au: the first trial (NaN: the model's a_pl)
+};
+
+/// The paper's procedure for one model and seed: a_pl found so that tau's
+/// half-maximum radius is s.a_inner_k05, each evaluation Steps 1-4 at the
+/// trial a_pl (checkpointed under dir / "a<a_pl>", so a rerun reads them).
+inline calibration_result calibrate_model(const model& m, const settings& s, const fs::path& dir,
+                                          const calibration_options& c = {}) {
+  return calibrate_a_pl(
+      [&](double a_pl) {
+        model trial = m;
+        trial.a_pl = a_pl;
+        trial.e_pl_table = calibration_e_pl(m, s, a_pl, c.rule_only);
+        settings st = s;
+        st.use_table_e_pl = true;  // the trial's e_pl
+        char name[32];
+        std::snprintf(name, sizeof name, "a%.4f", a_pl);
+        const auto e = edge_of(trial, st, dir / name, c.bootstrap);
+        return calibration_trial{a_pl, trial.e_pl_table, e.a_half, e.a_half_sd, e.survivors};
+      },
+      s.a_inner_k05, std::isnan(c.guess) ? m.a_pl : c.guess, c.step, c.tolerance);
 }
 
 }  // namespace fomalhaut

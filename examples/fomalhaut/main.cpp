@@ -1,22 +1,33 @@
-// The Fomalhaut example: Chiang et al. (2009), Section 3.1, Steps 1-4, for
-// the paper's five planet masses (fomalhaut.hpp has the procedure).
+// The Fomalhaut example: Chiang et al. (2009), Section 3.1, Steps 1-4, and
+// the experiments of sec. 3.3, for the models of a run's TOML file
+// (config.hpp reads it; fomalhaut.hpp has the procedure).
 //
-//   fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]
-//             [--threads N] [--particles N] [--t-age YR] [--t-col YR]
-//             [--chunk YR] [--seed N] [--e-pl table|rule] [--hill-check end|step]
+//   fomalhaut [RUN.toml | --preset paper|quick|calibrate|two_planets]
+//             [--models 0.1,0.3] [--out DIR] [--threads N] [--particles N]
+//             [--t-age YR] [--t-col YR] [--chunk YR] [--seed N]
+//             [--e-pl table|rule] [--hill-check step|end]
+//             [--experiments on|off] [--calibrate on|off] [--quiet]
 //
-// paper (default): 10^4 parents over 10^8 yr, grains over 10^5 yr, all five
-// models. quick: the 1 M_J model with 2000 parents over 10^6 yr and grains
-// over 10^4 yr, a minute's check of the pipeline (its numbers are not the
-// paper's: 10^6 yr does not clear the chaotic zone). Finished work is kept in
-// DIR (default fomalhaut_out/<preset>): Step 1 checkpoints every chunk, each
-// beta's grains when done; a rerun goes on from there. Outputs per model
-// (DIR/M<mass>): parents.npy and grains_beta<b>.npy (rows id, x, y, z, vx,
-// vy, vz, heliocentric au, au/yr), profiles.csv (a, N_beta per beta, tau,
-// K05), parents_averaged.csv (time-averaged a, inclinations) and
-// resonances.csv (the planet's resonances and the parents there); for all models DIR/summary.csv and DIR/report.md (ours beside Table
-// 1 and the paper's text). plots.py draws the figures from them.
-#include "fomalhaut.hpp"
+// A preset is examples/fomalhaut/<preset>.toml; the options override the
+// file's values. paper (default): 10^4 parents over 10^8 yr, grains over
+// 10^5 yr, all five models of Table 1 and sec. 3.3's experiments. quick:
+// the 1 M_J model with 2000 parents over 10^6 yr and grains over 10^4 yr, a
+// minute's check of the pipeline (its numbers are not the paper's: 10^6 yr
+// does not clear the chaotic zone). calibrate: a_pl found for each model so
+// that tau's half maximum is at 133 au (sec. 3.2.2). Finished work is kept
+// in DIR (default fomalhaut_out/<preset or file name>): Step 1 checkpoints
+// every chunk, Step 2 every tenth of t_col; a rerun goes on from there.
+// Outputs per model (DIR/<model name>, M<mass> by default): parents.npy and
+// grains_beta<b>.npy (rows id, x, y, z, vx, vy, vz, beta, heliocentric au,
+// au/yr), profiles.csv (a, N_beta per beta, tau, K05), parents_averaged.csv
+// (time-averaged a, inclinations) and resonances.csv (the planet's
+// resonances and the parents there); for all models DIR/summary.csv and
+// DIR/report.md (ours beside Table 1 and the paper's text), or for a
+// calibration DIR/calibration.csv and DIR/calibration.md. plots.py draws
+// the figures from them.
+#include "config.hpp"
+
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -27,16 +38,20 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 namespace {
 
 using namespace fomalhaut;
 
 struct options {
-  std::string preset = "paper";
-  std::vector<double> masses;
+  std::string preset;  ///< the config's name (its file's stem)
+  fs::path config;
+  std::vector<model> models;
   fs::path out;
   settings s;
+  bool calibrate = false;  ///< sec. 3.2.2's procedure: a_pl found for each model and seed (Table 1)
+  calibration_options calibration;
 };
 
 std::string fmt(double v, const char* f = "%.4g") {
@@ -69,87 +84,111 @@ std::uint64_t whole(const std::string& k, const std::string& v, double lo, doubl
   return std::uint64_t(x);
 }
 
-std::vector<double> parse_list(const std::string& v) {
-  std::vector<double> out;
-  std::stringstream ss(v);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(number("--models", item));
-  return out;
+// The value of option k, one of two words.
+bool either(const std::string& k, const std::string& v, const char* yes, const char* no) {
+  if (v != yes && v != no) throw keeler::invalid_input("fomalhaut: " + k + " = " + v + " must be " + yes + " or " + no);
+  return v == yes;
+}
+
+// The presets: the run files beside this program's source.
+fs::path preset_file(const std::string& name) {
+  const fs::path dir = KEELER_FOMALHAUT_CONFIG_DIR;
+  const fs::path f = dir / (name + ".toml");
+  if (name.find('/') == std::string::npos && fs::exists(f)) return f;
+  std::vector<std::string> names;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".toml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw keeler::invalid_input("fomalhaut: --preset = " + name + " must be one of " + list + " (the files " +
+                              dir.string() + "/<preset>.toml)");
 }
 
 options parse(int argc, char** argv) {
+  CLI::App app{"The Fomalhaut example: Chiang et al. (2009), Steps 1-4 and sec. 3.3, for the models of a run's "
+               "TOML file (examples/fomalhaut/*.toml)",
+               "fomalhaut"};
+  std::string config, preset, models, out, threads, particles, t_age, t_col, chunk, seed, e_pl, hill, experiments,
+      calibrate;
+  bool quiet = false;
+  app.add_option("config", config, "a run's TOML file (default: --preset paper)");
+  app.add_option("--preset", preset, "paper, quick (a minute's check) or calibrate: examples/fomalhaut/<preset>.toml");
+  app.add_option("--models", models, "the models to run, by their first planet's mass (M_J), e.g. 0.3,1");
+  app.add_option("--out", out, "output directory (default fomalhaut_out/<preset or file name>)");
+  app.add_option("--threads", threads, "threads (default: the file's run.threads, else all cores)");
+  app.add_option("--particles", particles, "parents at t = 0 (belt.particles)");
+  app.add_option("--t-age", t_age, "Step 1's span, yr (parents.t_age)");
+  app.add_option("--t-col", t_col, "Step 2's span, yr (grains.t_col)");
+  app.add_option("--chunk", chunk, "yr per Step 1 checkpoint (parents.chunk)");
+  app.add_option("--seed", seed, "the parents' random seed (run.seed)");
+  app.add_option("--e-pl", e_pl, "table: the file's e of each first planet; rule: eq. (ll)'s");
+  app.add_option("--hill-check", hill, "end: at step ends; step: along each step's track (parents.hill_check)");
+  app.add_option("--experiments", experiments, "on|off: sec. 3.3's experiments (run.experiments)");
+  app.add_option("--calibrate", calibrate, "on|off: find a_pl for a_half = edge.a_inner instead (run.calibrate)");
+  app.add_flag("--quiet", quiet, "no progress lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+#ifdef KEELER_FOMALHAUT_MPI
+    MPI_Finalize();  // std::exit skips the session's destructor
+#endif
+    std::exit(0);
+  } catch (const CLI::ParseError& e) {
+    throw keeler::invalid_input(std::string("fomalhaut: ") + e.what());
+  }
+  if (!config.empty() && !preset.empty())
+    throw keeler::invalid_input("fomalhaut: give a run's file or --preset, not both");
   options o;
-  std::map<std::string, std::string> kv;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k == "--help" || k == "-h") {
-      std::cout << "usage: fomalhaut [--preset paper|quick] [--models 0.1,0.3,1,3,10] [--out DIR]\n"
-                   "                 [--threads N] [--particles N] [--t-age YR] [--t-col YR]\n"
-                   "                 [--chunk YR] [--seed N] [--e-pl table|rule] [--hill-check end|step]\n"
-                   "                 [--experiments on|off]   (sec. 3.3: on for the paper, off for quick)\n";
+  o.config = config.empty() ? preset_file(preset.empty() ? "paper" : preset) : fs::path(config);
+  unsigned cores = std::max(1u, std::thread::hardware_concurrency());
 #ifdef KEELER_FOMALHAUT_MPI
-      MPI_Finalize();  // std::exit skips the session's destructor
+  cores = std::max(1u, cores / unsigned(keeler::mpi::size()));  // ranks x threads = cores (one node)
 #endif
-      std::exit(0);
+  auto rc = read_config(o.config, cores);
+  o.preset = rc.name;
+  o.s = rc.s;
+  o.calibrate = rc.calibrate;
+  o.calibration = rc.calibration;
+  o.models = rc.models;
+  if (!models.empty()) {
+    std::vector<model> chosen;
+    std::stringstream ss(models);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      const double m = number("--models", item);
+      bool found = false;
+      for (const auto& x : rc.models)
+        if (x.m_pl_mj == m) chosen.push_back(x), found = true;
+      if (!found) {
+        std::string list;
+        for (const auto& x : rc.models) list += (list.empty() ? "" : ", ") + fmt(x.m_pl_mj, "%g");
+        throw keeler::invalid_input("fomalhaut: --models value " + fmt(m, "%g") + " matches no model of " +
+                                    o.config.string() + " (its first planets' masses: " + list + " M_J)");
+      }
     }
-    if (k.rfind("--", 0) != 0 || i + 1 >= argc)
-      throw keeler::invalid_input("fomalhaut: argument '" + k + "' must be an option followed by a value");
-    if (kv.count(k)) throw keeler::invalid_input("fomalhaut: option " + k + " given twice");
-    kv[k] = argv[++i];
+    if (chosen.empty()) throw keeler::invalid_input("fomalhaut: --models must name at least one mass");
+    o.models = chosen;
   }
-  o.preset = kv.count("--preset") ? kv["--preset"] : "paper";
-  if (o.preset == "paper") {
-    o.masses = {0.1, 0.3, 1, 3, 10};
-  } else if (o.preset == "quick") {
-    o.masses = {1};
-    o.s.particles = 2000;
-    o.s.t_age = 1e6;
-    o.s.chunk = 2.5e5;
-    o.s.t_col = 1e4;
-    o.s.experiments = false;
-  } else {
-    throw keeler::invalid_input("fomalhaut: --preset = " + o.preset + " must be paper or quick");
-  }
-  o.s.threads = std::max(1u, std::thread::hardware_concurrency());
-#ifdef KEELER_FOMALHAUT_MPI
-  o.s.threads = std::max(1u, o.s.threads / unsigned(keeler::mpi::size()));  // ranks x threads = cores (one node)
-#endif
-  for (const auto& [k, v] : kv) {
-    if (k == "--preset") continue;
-    else if (k == "--models") o.masses = parse_list(v);
-    else if (k == "--out") o.out = v;
-    else if (k == "--threads") o.s.threads = unsigned(whole(k, v, 1, 4096));
-    else if (k == "--particles") o.s.particles = std::size_t(whole(k, v, 1, 1e9));
-    else if (k == "--t-age") o.s.t_age = number(k, v);
-    else if (k == "--t-col") o.s.t_col = number(k, v);
-    else if (k == "--chunk") o.s.chunk = number(k, v);
-    else if (k == "--seed") o.s.seed = whole(k, v, 0, 0x1p53);  // every integer up to 2^53 is exact
-    else if (k == "--hill-check") {
-      if (v != "end" && v != "step")
-        throw keeler::invalid_input("fomalhaut: --hill-check = " + v + " must be end or step");
-      o.s.hill_within_step = v == "step";
-    } else if (k == "--experiments") {
-      if (v != "on" && v != "off") throw keeler::invalid_input("fomalhaut: --experiments = " + v + " must be on or off");
-      o.s.experiments = v == "on";
-    } else if (k == "--e-pl") {
-      if (v != "table" && v != "rule") throw keeler::invalid_input("fomalhaut: --e-pl = " + v + " must be table or rule");
-      o.s.use_table_e_pl = v == "table";
-    } else {
-      throw keeler::invalid_input("fomalhaut: unknown option " + k);
+  if (!out.empty()) o.out = out;
+  if (!threads.empty()) o.s.threads = unsigned(whole("--threads", threads, 1, 4096));
+  if (!particles.empty()) o.s.particles = std::size_t(whole("--particles", particles, 1, 1e9));
+  if (!seed.empty()) o.s.seed = whole("--seed", seed, 0, 0x1p53);  // every integer up to 2^53 is exact
+  for (auto [name, text, value] : {std::tuple{"--t-age", &t_age, &o.s.t_age}, {"--t-col", &t_col, &o.s.t_col},
+                                   {"--chunk", &chunk, &o.s.chunk}})
+    if (!text->empty()) {
+      *value = number(name, *text);
+      if (!(*value > 0))
+        throw keeler::invalid_input(std::string("fomalhaut: ") + name + " = " + fmt(*value, "%g") + " must be > 0 (yr)");
     }
-  }
+  if (!hill.empty()) o.s.hill_within_step = either("--hill-check", hill, "step", "end");
+  if (!experiments.empty()) o.s.experiments = either("--experiments", experiments, "on", "off");
+  if (!calibrate.empty()) o.calibrate = either("--calibrate", calibrate, "on", "off");
+  if (!e_pl.empty()) o.s.use_table_e_pl = either("--e-pl", e_pl, "table", "rule");
+  o.s.progress = !quiet;
   if (o.out.empty()) o.out = fs::path("fomalhaut_out") / o.preset;
-  for (double m : o.masses) {
-    bool known = false;
-    for (const auto& pm : paper_models()) known |= pm.m_pl_mj == m;
-    if (!known)
-      throw keeler::invalid_input("fomalhaut: --models value " + fmt(m, "%g") +
-                                  " must be one of the paper's masses 0.1, 0.3, 1, 3, 10 (M_J)");
-  }
-  for (auto [name, value] : {std::pair{"--t-age", o.s.t_age}, {"--t-col", o.s.t_col}, {"--chunk", o.s.chunk}})
-    if (!(value > 0))
-      throw keeler::invalid_input(std::string("fomalhaut: ") + name + " = " + fmt(value, "%g") + " must be > 0 (yr)");
-  if (o.masses.empty()) throw keeler::invalid_input("fomalhaut: --models must name at least one mass");
   return o;
 }
 
@@ -162,7 +201,7 @@ struct model_result {
   model m;
   double e_pl_used = 0, e_pl_rule = 0;
   std::size_t survivors = 0;
-  std::array<std::size_t, 8> grains{};
+  std::vector<std::size_t> grains;  // per beta of settings::betas
   edge_measures edge;
   double inclination_raised = 0;  // fraction of parents with i - i0 > 0.0025
   double zone_edge = 0;           // a_pl (1 + 2 mu^(2/7)), the chaotic zone's edge (Fig. 5's caption)
@@ -176,6 +215,12 @@ struct model_result {
   double aligned_15 = 0;                      // the fraction of those with |varpi| <= 15 deg
   double e_max = 0, e_forced_at_e_max = 0;    // the largest e of those at t_age, and e_forced at its <a>
   double tau_width = 0;                       // tau's inner edge, 10% to 90% of its peak (au)
+  // Sec. 3.3.3 (circular parents only): the conjunctions with the planet
+  // over the window of the 7:6 parents at high e (e >= conj_e), where they
+  // happen (|f| from periastron) and how far apart the bodies are then.
+  std::size_t conj_count = 0, conj_parents = 0;
+  double conj_e = NAN, conj_near_peri = NAN, conj_median_f = NAN, conj_median_sep = NAN, conj_min_sep = NAN;
+  double conj_min_sep_all = NAN;  // the closest conjunction of any survivor (au)
   std::vector<keeler::beta_profile<double>> profiles;  // N_beta (Step 3)
   std::vector<double> tau;                              // normalized to its peak
   // Sec. 3.3.1 (Fig. 8): the parents' own surface density at t_age, all of
@@ -213,7 +258,7 @@ double largest_difference(const std::vector<double>& a, const std::vector<double
 
 // Sec. 3.3.2's experiments (Fig. 9) for one model: t_col varied for beta =
 // 0.2 and 0.4, and the gradual release of beta = 0.2 grains.
-void run_experiments(model_result& r, const model& m, const settings& s, const fs::path& dir, const step1_result& s1,
+void run_experiments(model_result& r, const settings& s, const fs::path& dir, const step1_result& s1,
                      const std::vector<keeler::beta_profile<double>>& step2_profiles) {
   const auto t0 = std::chrono::steady_clock::now();
   r.experiments = true;
@@ -223,7 +268,7 @@ void run_experiments(model_result& r, const model& m, const settings& s, const f
   std::sort(t_cols.begin(), t_cols.end());
   const auto standard = std::size_t(std::find(t_cols.begin(), t_cols.end(), s.t_col) - t_cols.begin());
   if (standard == t_cols.size()) throw keeler::invalid_input("fomalhaut: tcol_factors must contain 1 (Step 2's t_col)");
-  r.tcol = tcol_experiment(m, s, s1.survivors, s1.planet, exp_betas, t_cols, dir / "tcol");
+  r.tcol = tcol_experiment(s, s1.survivors, s1.planets, exp_betas, t_cols, dir / "tcol");
   const auto g = grid(s);
   for (std::size_t b = 0; b < exp_betas.size(); ++b) {
     r.tcol_largest_difference.emplace_back();
@@ -236,7 +281,7 @@ void run_experiments(model_result& r, const model& m, const settings& s, const f
   // Step 2's beta = 0.2 profile, from the same chunks: the same bits.
   for (const auto& p : step2_profiles)
     if (p.beta == 0.2) r.tcol_matches_step2 = p.density == r.tcol.density[0][standard];
-  const auto releases = gradual_release(m, s, s1.survivors, s1.planet, 0.2, s.releases, dir / "gradual");
+  const auto releases = gradual_release(s, s1.survivors, s1.planets, 0.2, s.releases, dir / "gradual");
   std::vector<double> sum(g.size(), 0.0);
   for (const auto& f : releases)
     for (std::size_t i = 0; i < g.size(); ++i) sum[i] += f[i];
@@ -268,9 +313,11 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   model_result r;
   r.m = m;
   r.e_pl_used = e_pl(m, s);
-  r.e_pl_rule = e_pl_from_rule(m);
-  std::cout << "\n== " << m.m_pl_mj << " M_J: a_pl = " << m.a_pl << " au, e_pl = " << r.e_pl_used
-            << (s.use_table_e_pl ? " (Table 1)" : " (eq. ll rule)")
+  r.e_pl_rule = e_pl_from_rule(m, s);
+  std::cout << "\n== " << model_name(m) << ": " << m.m_pl_mj << " M_J, a_pl = " << m.a_pl << " au, e_pl = " << r.e_pl_used
+            << (s.use_table_e_pl ? "" : " (eq. ll rule)");
+  for (const auto& p : m.others) std::cout << "; and " << p.m_mj << " M_J at " << p.a << " au, e = " << p.e;
+  std::cout
             << (s.circular_parents ? ", parents on circular orbits (sec. 3.3.3)" : "") << "\n";
   // Step 1.
   auto t0 = std::chrono::steady_clock::now();
@@ -292,7 +339,8 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     std::vector<double> inc0;
     const auto start = parents_start(m, s, &inc0);
     write_batch(dir / "parents_start.npy", start);  // t = 0, for Fig. 6
-    const auto mean_a = time_averaged_a(m, s, s1);
+    std::vector<conjunction> conj;
+    const auto mean_a = time_averaged_a(s, s1, s.circular_parents ? &conj : nullptr);
     const double mu = gm_planet(m) / gm_star(s);
     r.zone_edge = m.a_pl * (1 + 2 * std::pow(mu, 2.0 / 7.0));
     keeler::csv_table avg;
@@ -315,12 +363,14 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       for (std::size_t q = 0; q < avg.names.size(); ++q) avg.columns[q].push_back(row[q]);
       if (!(mean_a[i] < 150)) continue;
       const double varpi = std::remainder(el.Omega + el.omega, 2 * std::numbers::pi);
-      const double ef = keeler::forced_eccentricity(m.a_pl, e_pl(m, s), mean_a[i]);
-      const double free = std::hypot(el.e * std::cos(varpi) - ef, el.e * std::sin(varpi));
+      const auto forced = forced_at(m, s, mean_a[i]);
+      const double ef = forced.e;
+      const double free = std::hypot(el.e * std::cos(varpi) - ef * std::cos(forced.varpi),
+                                     el.e * std::sin(varpi) - ef * std::sin(forced.varpi));
       all.push_back(free);
       if (mean_a[i] >= 134 && mean_a[i] < 136) inner.push_back(free);
       if (mean_a[i] >= 138 && mean_a[i] < 140) outer.push_back(free);
-      aligned += std::abs(varpi) <= 15 * std::numbers::pi / 180;
+      aligned += std::abs(std::remainder(varpi - forced.varpi, 2 * std::numbers::pi)) <= 15 * std::numbers::pi / 180;
       if (el.e > r.e_max) r.e_max = el.e, r.e_forced_at_e_max = ef;
     }
     const auto quantile = [](std::vector<double> v, double q) {
@@ -337,6 +387,36 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     r.near_edge = near;
     r.near_edge_raised = near ? double(near_raised) / double(near) : 0.0;
     r.resonances = resonance_counts(m, s, mean_a, m.a_min, 160.0);  // empty bins inside the zone expect nothing
+    if (!conj.empty()) {
+      // The paper's case: a 7:6 parent (a = 128 au) at its largest e
+      // (2 e_forced ~ 0.22): conjunctions "never occur at periastron ...
+      // at apoapse, when the bodies are well separated by about 27 AU".
+      const double a76 = resonance_a(m, s, 7, 6);
+      r.conj_e = 0.8 * 2 * forced_at(m, s, a76).e;
+      std::vector<double> f, sep;
+      std::vector<char> seen(s1.survivors.size(), 0);
+      keeler::csv_table ct;
+      ct.names = {"id", "a_mean", "t", "e", "f", "separation"};
+      ct.columns.assign(ct.names.size(), {});
+      for (const auto& c : conj) {
+        for (std::size_t q = 0; const double v : {double(s1.survivors.id(c.parent)), mean_a[c.parent], c.t, c.e, c.f, c.separation})
+          ct.columns[q++].push_back(v);
+        r.conj_min_sep_all = std::isnan(r.conj_min_sep_all) ? c.separation : std::min(r.conj_min_sep_all, c.separation);
+        if (std::abs(mean_a[c.parent] - a76) > 0.15 || c.e < r.conj_e) continue;
+        f.push_back(std::abs(c.f)), sep.push_back(c.separation);
+        r.conj_parents += !seen[c.parent], seen[c.parent] = 1;
+      }
+      on_root([&] { keeler::write_csv((dir / "conjunctions.csv").string(), ct); });
+      r.conj_count = f.size();
+      if (!f.empty()) {
+        std::size_t near = 0;
+        for (double x : f) near += x < std::numbers::pi / 4;
+        r.conj_near_peri = double(near) / double(f.size());
+        std::sort(f.begin(), f.end());
+        std::sort(sep.begin(), sep.end());
+        r.conj_median_f = f[f.size() / 2], r.conj_median_sep = sep[sep.size() / 2], r.conj_min_sep = sep.front();
+      }
+    }
     keeler::csv_table res;
     res.names = {"p", "q", "a", "count", "expected"};
     res.columns.assign(res.names.size(), {});
@@ -349,7 +429,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     });
     // Fig. 8: the parents' surface density, all and with <a> < the cut.
     keeler::particle_batch<> cut;
-    r.a_cut = fig8_cut(m);
+    r.a_cut = m.fig8_cut;
     for (std::size_t i = 0; i < s1.survivors.size(); ++i)
       if (mean_a[i] < r.a_cut) cut.push_back(s1.survivors, i);
     r.parents_cut = cut.size();
@@ -375,8 +455,8 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   grain_record rec;
   const fs::path snap_file = dir / "grains_beta0.1_t10000.npy", traj_file = dir / "trajectory_beta0.1.npy";
   if (!fs::exists(snap_file) || !fs::exists(traj_file)) on_root([&] { fs::remove_all(dir / "step2"); });
-  const auto all_grains = run_step2(m, s, s1.survivors, s1.planet, std::vector<double>(betas.begin(), betas.end()), dir,
-                                    nullptr, &rec);
+  const auto& betas = s.betas;
+  const auto all_grains = run_step2(s, s1.survivors, s1.planets, betas, dir, nullptr, &rec);
   on_root([&] {  // on every rank (a collective); the record is filled on rank 0, and only if Step 2 was computed
     if (rec.trajectory.empty()) return;
     const auto rows = keeler::batch_rows(rec.snapshot);
@@ -388,12 +468,12 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     const double beta = betas[k];
     const auto grains = grains_of(all_grains, k);
     write_batch(dir / fmt(beta, "grains_beta%g.npy"), grains);
-    r.grains[k] = grains.size();
+    r.grains.push_back(grains.size());
     profiles.push_back({beta, surface_density(s, grains)});
   }
   r.t_step2 = seconds_since(t0);
   std::cout << "Step 2: grains left after " << s.t_col << " yr per beta:";
-  for (std::size_t k = 0; k < betas.size(); ++k) std::cout << " " << r.grains[k];
+  for (const auto n : r.grains) std::cout << " " << n;
   std::cout << " (" << fmt(r.t_step2, "%.1f") << " s)\n";
   const auto tau = keeler::optical_depth(profiles, s.q);
   // Step 4.
@@ -401,7 +481,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
   r.tau_width = rise_width(grid(s), tau);
   r.profiles = profiles;
   r.tau = normalized(tau);
-  std::cout << "Step 4: half-maximum radius " << fmt(r.edge.tau.a_half, "%.2f") << " au (K05: "
+  std::cout << "Step 4: half-maximum radius " << fmt(r.edge.tau.a_half, "%.2f") << " au (edge.a_inner, K05's for Fomalhaut: "
             << s.a_inner_k05 << "), peak at " << fmt(r.edge.tau.a_peak, "%.2f") << " au, delta = "
             << fmt(r.edge.tau.delta, "%.3f") << ", (a_half - a_pl) / (mu^(2/7) a_pl) = "
             << fmt(r.edge.coefficient, "%.3f") << ", " << fmt(r.edge.hill_separation, "%.2f") << " R_H\n";
@@ -429,9 +509,8 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       pl.columns.push_back({v});
     keeler::write_csv((dir / "planet.csv").string(), pl);
   });
-  if (s.experiments && !s.circular_parents && m.m_pl_mj == 1.0 && !s.tcol_factors.empty() && s.releases > 0 &&
-      r.survivors > 0)
-    run_experiments(r, m, s, dir, s1, profiles);
+  if (s.experiments && !s.circular_parents && m.tcol && !s.tcol_factors.empty() && s.releases > 0 && r.survivors > 0)
+    run_experiments(r, s, dir, s1, profiles);
   return r;
 }
 
@@ -439,6 +518,7 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
                    const std::optional<model_result>& resonant) {
   keeler::csv_table t;
   t.names = {"m_pl_mj", "a_pl", "e_pl_used", "e_pl_table", "e_pl_rule", "survivors", "survivors_paper"};
+  const auto& betas = o.s.betas;
   for (double b : betas) t.names.push_back(fmt(b, "grains_beta%g"));
   for (const char* n : {"a_half", "a_peak", "delta", "coefficient", "hill_separation", "apocentre",
                         "inclination_raised", "seconds_step1", "seconds_step2"})
@@ -456,11 +536,17 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
   keeler::write_csv((out / "summary.csv").string(), t);
 
   std::ostringstream md;
-  md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, preset `" << o.preset << "`\n\n"
+  md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, run `" << o.preset << "` (" << o.config.lexically_proximate(fs::current_path()).string() << ")\n\n"
      << "N_tp(0) = " << o.s.particles << ", t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col
-     << " yr, dt = 15000 d, BS eps = " << o.s.eps << ", seed " << o.s.seed << ", e_pl from "
-     << (o.s.use_table_e_pl ? "Table 1" : "eq. (ll) at 140.7 au") << ", Hill sphere checked "
+     << " yr, dt = " << fmt(o.s.dt / keeler::constants::day, "%g") << " d, BS eps = " << o.s.eps << ", seed " << o.s.seed << ", e_pl from "
+     << (o.s.use_table_e_pl ? "the run's file (Table 1 for the paper)" : "eq. (ll)'s rule") << ", Hill sphere checked "
      << (o.s.hill_within_step ? "along each step's track" : "at step ends") << ".\n\n";
+  md << "Models (their output directories):";
+  for (const auto& r : rs) {
+    md << " `" << model_name(r.m) << "` (" << r.m.m_pl_mj << " M_J at " << r.m.a_pl << " au, e " << r.e_pl_used;
+    for (const auto& p : r.m.others) md << "; " << p.m_mj << " M_J at " << p.a << " au, e " << p.e << ", varpi " << p.varpi;
+    md << ")" << (&r == &rs.back() ? ".\n\n" : ",");
+  }
   if (o.s.particles != 10000 || o.s.t_age != 1e8 || o.s.t_col != 1e5)
     md << "**Not the paper's setup** (10^4 parents, 10^8 yr, t_col = 10^5 yr): the counts and edges below "
           "are not comparable with Table 1's.\n\n";
@@ -469,10 +555,12 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
         " grains per beta 0 ... 0.4, paper | ours |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rs) {
     md << "| " << r.m.m_pl_mj << " | " << r.m.a_pl << " | " << r.m.e_pl_table << " | " << fmt(r.e_pl_rule, "%.4f")
-       << " | " << r.m.survivors_paper << " | " << r.survivors << " | ";
-    for (std::size_t k = 0; k < 8; ++k) md << (k ? ", " : "") << r.m.grains_paper[k];
+       << " | " << (r.m.survivors_paper >= 0 ? std::to_string(r.m.survivors_paper) : std::string("—")) << " | "
+       << r.survivors << " | ";
+    for (std::size_t k = 0; k < r.m.grains_paper.size(); ++k) md << (k ? ", " : "") << r.m.grains_paper[k];
+    if (r.m.grains_paper.empty()) md << "—";
     md << " | ";
-    for (std::size_t k = 0; k < 8; ++k) md << (k ? ", " : "") << r.grains[k];
+    for (std::size_t k = 0; k < r.grains.size(); ++k) md << (k ? ", " : "") << r.grains[k];
     md << " |\n";
   }
   md << "\n| M_pl (M_J) | half-maximum radius (au; paper 133) | peak (au) | delta (paper 0.034 for <= 1 M_J) |"
@@ -647,7 +735,7 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
     const model_result& q = *resonant;
     const model_result* standard = nullptr;
     for (const auto& r : rs)
-      if (r.m.m_pl_mj == 0.3) standard = &r;
+      if (r.m.resonant && !standard) standard = &r;
     md << "\nResonant parents (Figs. 10, 11, sec. 3.3.3): the 0.3 M_J model with parents started on circular orbits "
           "(osculating e = 0, a free eccentricity equal to the forced one): "
        << q.survivors << " of " << o.s.particles << " stable after " << fmt(o.s.t_age, "%g") << " yr";
@@ -684,7 +772,17 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
     if (standard)
       md << "; the forced start: " << fmt(standard->edge.tau.a_half, "%.2f") << " au, " << fmt(standard->edge.tau.delta, "%.3f")
          << ", " << fmt(standard->tau_width, "%.1f") << " au (paper: the resonant profile \"far too broad\")";
-    md << ". Wall time " << fmt(q.t_step1, "%.1f") << " s + " << fmt(q.t_step2, "%.1f") << " s.\n";
+    md << ".\n\nConjunctions with the planet during the " << fmt(o.s.t_window, "%g") << " yr window after t_age "
+          "(`resonant_" << model_name(q.m) << "/conjunctions.csv`; paper: for a 7:6 parent at its largest e, \"conjunctions never "
+          "occur at periastron ... they occur instead 180 degrees away, at apoapse, when the bodies are well separated by "
+          "about 27 AU\"): of the 7:6 parents (<a> within 0.15 au of " << fmt(resonance_a(q.m, o.s, 7, 6), "%.1f")
+       << " au) with e >= " << fmt(q.conj_e, "%.3f") << " (0.8 x 2 e_forced), " << q.conj_parents << " parents had "
+       << q.conj_count << " conjunctions; within 45 deg of the parent's periastron: "
+       << fmt(100 * q.conj_near_peri, "%.1f") << "%; median |f| " << fmt(q.conj_median_f * 180 / std::numbers::pi, "%.0f")
+       << " deg; separation median " << fmt(q.conj_median_sep, "%.1f") << " au, least " << fmt(q.conj_min_sep, "%.1f")
+       << " au. The closest conjunction of any survivor: " << fmt(q.conj_min_sep_all, "%.1f") << " au ("
+       << fmt(q.conj_min_sep_all / (std::cbrt(q.m.m_pl_mj * keeler::constants::jupiter_mass / o.s.m_star / 3) * q.m.a_pl), "%.1f")
+       << " R_H). Wall time " << fmt(q.t_step1, "%.1f") << " s + " << fmt(q.t_step2, "%.1f") << " s.\n";
   }
   md << "\nWall time: ";
   for (const auto& r : rs)
@@ -692,6 +790,67 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
        << " s (Steps 2-3); ";
   md << "on " << o.s.threads << " threads (steps read from an earlier run's files take ~0 s).\n";
   keeler::replace_file((out / "report.md").string(), "report", [&](std::ostream& f) { f << md.str(); });
+}
+
+
+// Sec. 3.2.2's calibration for every model and seed: a_pl from toms748 on
+// a_half(a_pl) - 133 au, each evaluation Steps 1-4; calibration.csv has
+// every trial, calibration.md the a_pl found beside Table 1's.
+void run_calibration(const options& o) {
+  keeler::csv_table t;
+  t.names = {"m_pl_mj", "seed", "a_pl", "e_pl", "survivors", "a_half", "a_half_sd", "root", "root_sd"};
+  t.columns.assign(t.names.size(), {});
+  std::ostringstream md;
+  md << "# Calibration (sec. 3.2.2): a_pl tuned until tau's half-maximum radius is " << o.s.a_inner_k05
+     << " au\n\n" << o.s.particles << " parents over " << fmt(o.s.t_age, "%g") << " yr, grains over "
+     << fmt(o.s.t_col, "%g") << " yr; e_pl at each trial a_pl from eq. (ll)'s rule scaled to Table 1's e_pl at "
+     << "Table 1's a_pl; toms748 on a_half(a_pl) - " << o.s.a_inner_k05 << " au to a bracket of 0.25 au; "
+     << o.calibration.seeds << " seeds from " << o.s.seed << ". Per seed: a_pl +- the bootstrap spread (40 "
+     << "resamples of the parents: the spread of a_half over the slope a_half / a_pl) and the evaluations used. "
+     << "Mean: of the seeds, +- the bootstrap spread over sqrt(seeds); the seeds' half range beside it "
+     << "(for two seeds, the standard error of their mean).\n\n| M_pl (M_J) | Table 1 a_pl (au) |";
+  for (int k = 0; k < o.calibration.seeds; ++k) md << " seed " << o.s.seed + std::uint64_t(k) << " |";
+  md << " mean | seeds' half range | minus Table 1 | wall time (s) |\n|---|---|";
+  for (int k = 0; k < o.calibration.seeds; ++k) md << "---|";
+  md << "---|---|---|---|\n";
+  for (const auto& m : o.models) {
+          const double mass = m.m_pl_mj;
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<double> found;
+      double var = 0;
+      md << "| " << m.m_pl_mj << " | " << m.a_pl << " |";
+      for (int k = 0; k < o.calibration.seeds; ++k) {
+        settings s = o.s;
+        s.seed = o.s.seed + std::uint64_t(k);
+        const auto dir = o.out / model_name(m) / ("seed" + std::to_string(s.seed));
+        std::cout << "\n== calibration: " << mass << " M_J, seed " << s.seed << "\n";
+        const auto r = calibrate_model(m, s, dir, o.calibration);
+        for (const auto& x : r.trials) {
+          std::cout << "  a_pl = " << fmt(x.a_pl, "%.3f") << " au, e_pl = " << fmt(x.e_pl, "%.4f") << ": "
+                    << x.survivors << " parents, a_half = " << fmt(x.a_half, "%.3f") << " +- "
+                    << fmt(x.a_half_sd, "%.3f") << " au\n";
+          for (std::size_t q = 0; const double v : {mass, double(s.seed), x.a_pl, x.e_pl, double(x.survivors), x.a_half,
+                                                    x.a_half_sd, r.a_pl, r.a_pl_sd})
+            t.columns[q++].push_back(v);
+        }
+        std::cout << "  a_pl = " << fmt(r.a_pl, "%.3f") << " +- " << fmt(r.a_pl_sd, "%.3f") << " au (bracket "
+                  << fmt(r.lo, "%.3f") << "-" << fmt(r.hi, "%.3f") << ")\n";
+        found.push_back(r.a_pl);
+        var += r.a_pl_sd * r.a_pl_sd;
+        md << " " << fmt(r.a_pl, "%.2f") << " +- " << fmt(r.a_pl_sd, "%.2f") << " (" << r.trials.size() << ") |";
+      }
+      const double mean = std::accumulate(found.begin(), found.end(), 0.0) / double(found.size());
+      const auto [lo, hi] = std::minmax_element(found.begin(), found.end());
+      const double sem = std::sqrt(var) / double(found.size());  // sqrt(mean variance / seeds)
+      md << " " << fmt(mean, "%.2f") << " +- " << fmt(sem, "%.2f") << " | " << fmt((*hi - *lo) / 2, "%.2f") << " | "
+         << fmt(mean - m.a_pl, "%+.2f") << " | "
+         << fmt(seconds_since(t0), "%.0f") << " |\n";
+    }
+  on_root([&] {
+    keeler::write_csv((o.out / "calibration.csv").string(), t);
+    keeler::replace_file((o.out / "calibration.md").string(), "calibration", [&](std::ostream& f) { f << md.str(); });
+  });
+  std::cout << "\ncalibration: " << (o.out / "calibration.md").string() << "\n";
 }
 
 }  // namespace
@@ -705,20 +864,24 @@ int main(int argc, char** argv) {
     std::cout.setf(std::ios::unitbuf);  // progress lines appear at once, also in a log
     const options o = parse(argc, argv);
     on_root([&] { keeler::make_writable_directory(o.out, "fomalhaut: output directory"); });
-    std::cout << "Fomalhaut (Chiang et al. 2009), preset " << o.preset << ": " << o.s.particles
+    std::cout << "Fomalhaut (Chiang et al. 2009), run " << o.preset << " (" << o.config.string() << "): " << o.s.particles
               << " parents, t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col << " yr, " << o.s.threads
               << " threads, output in " << o.out.string() << "\n";
-    std::vector<model_result> rs;
-    for (double mass : o.masses)
-      for (const auto& m : paper_models())
-        if (m.m_pl_mj == mass) rs.push_back(run_model(m, o.s, o.out / fmt(mass, "M%g")));
-    // Sec. 3.3.3 (Figs. 10, 11): the 0.3 M_J model with circular parents.
-    std::optional<model_result> resonant;
-    if (o.s.experiments && std::find(o.masses.begin(), o.masses.end(), 0.3) != o.masses.end()) {
-      settings sc = o.s;
-      sc.circular_parents = true;
-      resonant = run_model(paper_models()[1], sc, o.out / "resonant_M0.3");
+    if (o.calibrate) {
+      run_calibration(o);
+      return 0;
     }
+    std::vector<model_result> rs;
+    for (const auto& m : o.models) rs.push_back(run_model(m, o.s, o.out / model_name(m)));
+    // Sec. 3.3.3 (Figs. 10, 11): the model marked resonant (the paper: 0.3
+    // M_J) again with circular parents.
+    std::optional<model_result> resonant;
+    for (const auto& m : o.models)
+      if (o.s.experiments && !o.s.circular_parents && m.resonant && !resonant) {
+        settings sc = o.s;
+        sc.circular_parents = true;
+        resonant = run_model(m, sc, o.out / ("resonant_" + model_name(m)));
+      }
     on_root([&] { write_summary(o.out, o, rs, resonant); });
     std::cout << "\nreport: " << (o.out / "report.md").string() << "\n";
     return 0;

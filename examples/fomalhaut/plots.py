@@ -19,6 +19,7 @@ python3-matplotlib).
 """
 import csv
 import os
+import re
 import sys
 
 import matplotlib
@@ -98,7 +99,8 @@ def stacked_profiles(fig, ax, ylabel, xlim, path):
 
 
 def model_dirs(out):
-    dirs = [d for d in os.listdir(out) if d.startswith("M") and os.path.isdir(os.path.join(out, d))]
+    # the paper's models, M<mass> (another disk's named models are not drawn: its files are its own)
+    dirs = [d for d in os.listdir(out) if re.fullmatch(r"M[0-9.]+", d) and os.path.isdir(os.path.join(out, d))]
     return sorted(dirs, key=lambda d: float(d[1:]))
 
 
@@ -106,6 +108,9 @@ def main(out):
     fig_dir = os.path.join(out, "figures")
     os.makedirs(fig_dir, exist_ok=True)
     models = model_dirs(out)
+    if not models:
+        print("no models of the paper (M<mass>) in", out, "to draw; the run's files are its own")
+        return
     focus = "M1" if "M1" in models else models[0]
 
     # Snapshots (paper Figs. 1 and 4).

@@ -10,7 +10,7 @@
 // last: a model with a result.csv is done and is not run again).
 #pragma once
 
-#include "config.hpp"
+#include "../common/config_file.hpp"
 
 #include <keeler/keeler.hpp>
 
@@ -44,7 +44,7 @@ struct settings {
 /// The settings of a config file; keeler::invalid_input naming the file,
 /// the key and the rule for a missing, unknown or out-of-range value.
 inline settings read_settings(const fs::path& file) {
-  config_file c(file, {"star.mass", "star.radius", "belt.particles", "belt.a_min", "belt.a_max", "belt.i_max",
+  keeler_examples::config_file c(file, {"star.mass", "star.radius", "belt.particles", "belt.a_min", "belt.a_max", "belt.i_max",
                        "belt.forced", "run.t_end", "run.dt", "run.chunk", "run.r_max", "run.threads",
                        "grid.planet_mass", "grid.planet_a", "grid.planet_e", "grid.seed"});
   settings s;

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The Fomalhaut example's command line with bad values, an output directory
+# The Fomalhaut example's command line (CLI11) and run files (TOML) with bad
+# values, a small run of another disk's file end to end, an output directory
 # that cannot be made, and a disk that fills up: each must give a message
 # naming the problem and a non-zero exit (2 for a bad option, 1 for a file),
 # and leave finished work intact, so that a rerun with room completes with
@@ -37,13 +38,33 @@ expect 2 "--t-age = nan must be a number" --t-age nan
 expect 2 "--chunk = inf must be a number" --chunk inf
 expect 2 "--t-col = -100000 must be > 0" --t-col -1e5
 expect 2 "--models = abc must be a number" --models 0.1,abc
-expect 2 "must be one of the paper's masses" --models 2
+expect 2 "--models value 2 matches no model of" --models 2
 expect 2 "--models =  must be a number" --models ,
-expect 2 "unknown option --bogus" --bogus 1
-expect 2 "must be an option followed by a value" --particles
-expect 2 "must be an option followed by a value" stray
-expect 2 "option --particles given twice" --particles 10 --particles 20
-expect 2 "--preset = slow must be paper or quick" --preset slow
+expect 2 "not expected: --bogus" --bogus 1
+expect 2 "--particles: 1 required TEXT missing" --particles
+expect 2 "stray: no such file" stray
+expect 2 "--particles: At Most 1 required but received 2" --particles 10 --particles 20
+expect 2 "--preset = slow must be one of calibrate, paper, quick, two_planets" --preset slow
+expect 2 "--e-pl = tabel must be table or rule" --e-pl tabel
+printf '[belt]\npartcles = 5\n[[model]]\nplanets = [{mass = 1.0, a = 109.0}]\n' > "$work/bad.toml"
+expect 2 "bad.toml: unknown key 'belt.partcles'" "$work/bad.toml"
+expect 2 "give a run's file or --preset, not both" "$work/bad.toml" --preset quick
+
+# Another disk's file, end to end at small scale: two planets around a
+# solar-mass star (examples/fomalhaut/two_planets.toml); a rerun reads its
+# checkpoints and writes the same profiles.
+two=(--preset two_planets --particles 200 --t-age 1e5 --chunk 5e4 --t-col 1e3 --threads 1 --quiet)
+expect 0 "report:" "${two[@]}" --out "$work/two"
+if ! grep -qF "inner_1MJ_outer_0.3MJ" "$work/two/report.md" || [[ ! -s "$work/two/inner_1MJ_outer_0.3MJ/profiles.csv" ]]; then
+  echo "FAIL: the two-planet run wrote no report row or profiles"
+  fail=1
+fi
+sum_before=$(sha256sum "$work/two/inner_1MJ_outer_0.3MJ/profiles.csv")
+expect 0 "from checkpoint" "${two[@]}" --out "$work/two"
+if [[ "$(sha256sum "$work/two/inner_1MJ_outer_0.3MJ/profiles.csv")" != "$sum_before" ]]; then
+  echo "FAIL: the two-planet rerun changed its profiles"
+  fail=1
+fi
 touch "$work/a_file"
 expect 1 "cannot create the directory" "${small[@]}" --out "$work/a_file/out"
 if [[ $(id -u) -ne 0 ]]; then  # root writes anywhere

@@ -98,8 +98,8 @@ TEST_CASE("Fomalhaut Steps 1-4 at small scale: the 1 M_J planet puts the edge at
   // Stable share after 10^6 yr above the paper's after 10^8 yr (41.9%): the
   // chaotic zone keeps emptying.
   CHECK(double(s1.survivors.size()) / double(s.particles) > 0.419);
-  const std::vector<double> betas(fomalhaut::betas.begin(), fomalhaut::betas.end());
-  const auto all = fomalhaut::run_step2(m, s, s1.survivors, s1.planet, betas, dir);
+  const auto& betas = s.betas;
+  const auto all = fomalhaut::run_step2(s, s1.survivors, s1.planets, betas, dir);
   std::vector<keeler::beta_profile<double>> profiles;
   for (std::size_t k = 0; k < betas.size(); ++k) {
     const auto grains = fomalhaut::grains_of(all, k);
@@ -154,7 +154,7 @@ TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull
   light.m_pl_mj = 1e-9;
   const auto s1 = fomalhaut::run_step1(light, s, fresh_dir("window_light"));
   REQUIRE(s1.survivors.size() == s.particles);
-  const auto mean = fomalhaut::time_averaged_a(light, s, s1);
+  const auto mean = fomalhaut::time_averaged_a(s, s1);
   double worst = 0;
   for (std::size_t i = 0; i < mean.size(); ++i) {
     const double a = keeler::elements_from_state(s1.survivors.state(i), fomalhaut::gm_star(s)).a;
@@ -170,7 +170,7 @@ TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull
   // up to ~20 au), so the median is what is checked.
   const auto& m = model_1mj();
   const auto t1 = fomalhaut::run_step1(m, s, fresh_dir("window_1mj"));
-  const auto mean1 = fomalhaut::time_averaged_a(m, s, t1);
+  const auto mean1 = fomalhaut::time_averaged_a(s, t1);
   std::vector<double> moved;
   for (std::size_t i = 0; i < mean1.size(); ++i)
     moved.push_back(std::abs(mean1[i] - keeler::elements_from_state(t1.survivors.state(i), fomalhaut::gm_star(s)).a));
@@ -186,12 +186,12 @@ TEST_CASE("Fomalhaut Step 2's record for Fig. 6 observes without changing the ru
   const auto s = scaled(60, 1e8, 2000, 1);
   const auto& m = model_1mj();
   const auto parents = fomalhaut::parents_start(m, s);
-  const auto planet = fomalhaut::planet_start(m, s);
-  const std::vector<double> betas(fomalhaut::betas.begin(), fomalhaut::betas.end());
-  const auto plain = fomalhaut::run_step2(m, s, parents, planet, betas, fresh_dir("record_plain"));
+  const auto planet = fomalhaut::planets_start(m, s);
+  const auto& betas = s.betas;
+  const auto plain = fomalhaut::run_step2(s, parents, planet, betas, fresh_dir("record_plain"));
   fomalhaut::grain_record rec;
   rec.t_snapshot = 1000, rec.every = 500;
-  const auto seen = fomalhaut::run_step2(m, s, parents, planet, betas, fresh_dir("record_seen"), nullptr, &rec);
+  const auto seen = fomalhaut::run_step2(s, parents, planet, betas, fresh_dir("record_seen"), nullptr, &rec);
   REQUIRE(seen.size() == plain.size());
   for (std::size_t i = 0; i < seen.size(); ++i) {
     REQUIRE(seen.id(i) == plain.id(i));
@@ -223,11 +223,11 @@ TEST_CASE("Fomalhaut sec. 3.3.2: t_col legs chain into Step 2 and PR drag moves 
   auto m = model_1mj();
   m.a_min = 134;
   const auto parents = fomalhaut::parents_start(m, s);
-  const auto planet = fomalhaut::planet_start(m, s);
+  const auto planet = fomalhaut::planets_start(m, s);
   // With the 1 M_J planet: the leg to t_col runs Step 2's chunks, so it
   // gives Step 2's bits.
-  const auto r = fomalhaut::tcol_experiment(m, s, parents, planet, {0.2}, {3e4, 1e5, 3e5}, fresh_dir("tcol"));
-  const auto step2 = fomalhaut::run_step2(m, s, parents, planet, {0.2}, fresh_dir("tcol_step2"));
+  const auto r = fomalhaut::tcol_experiment(s, parents, planet, {0.2}, {3e4, 1e5, 3e5}, fresh_dir("tcol"));
+  const auto step2 = fomalhaut::run_step2(s, parents, planet, {0.2}, fresh_dir("tcol_step2"));
   CHECK(fomalhaut::surface_density(s, step2) == r.density[0][1]);
   // With the planet's mass 10^-9 of it: from t_col to 3 t_col the grains'
   // mean a falls as the orbit-averaged PR drag (Burns, Lamy & Soter 1979,
@@ -238,7 +238,7 @@ TEST_CASE("Fomalhaut sec. 3.3.2: t_col legs chain into Step 2 and PR drag moves 
   // the report says (docs/fomalhaut.md).
   auto light = m;
   light.m_pl_mj *= 1e-9;
-  const auto q = fomalhaut::tcol_experiment(light, s, parents, planet, {0.2, 0.4}, {3e4, 1e5, 3e5}, fresh_dir("tcol_light"));
+  const auto q = fomalhaut::tcol_experiment(s, parents, fomalhaut::planets_start(light, s), {0.2, 0.4}, {3e4, 1e5, 3e5}, fresh_dir("tcol_light"));
   for (std::size_t b = 0; b < 2; ++b) {
     const double shift = q.mean_a[b][2] - q.mean_a[b][1], predicted = q.pr_predicted_mean_a[b] - q.mean_a[b][1];
     INFO("beta = " << q.betas[b] << ": mean a moved " << shift << " au, PR predicts " << predicted);
@@ -257,10 +257,10 @@ TEST_CASE("Fomalhaut sec. 3.3.2: the gradual release agrees with the single rele
   auto m = model_1mj();
   m.a_min = 134;  // outside the chaotic zone, as the stable parents are
   const auto parents = fomalhaut::parents_start(m, s);
-  const auto planet = fomalhaut::planet_start(m, s);
-  const auto releases = fomalhaut::gradual_release(m, s, parents, planet, 0.2, 10, fresh_dir("gradual"));
+  const auto planet = fomalhaut::planets_start(m, s);
+  const auto releases = fomalhaut::gradual_release(s, parents, planet, 0.2, 10, fresh_dir("gradual"));
   REQUIRE(releases.size() == 10);
-  const auto step2 = fomalhaut::run_step2(m, s, parents, planet, {0.2}, fresh_dir("gradual_step2"));
+  const auto step2 = fomalhaut::run_step2(s, parents, planet, {0.2}, fresh_dir("gradual_step2"));
   CHECK(fomalhaut::surface_density(s, step2) == releases[0]);
   const auto g = fomalhaut::grid(s);
   std::vector<double> sum(g.size(), 0.0);

@@ -158,7 +158,7 @@ fomalhaut)
   serial=${prog%_mpi}
   rm -rf "$work"
   mkdir -p "$work"
-  args=(--preset quick --particles 300 --t-age 2e5 --chunk 5e4 --t-col 2e3 --models 1,10)
+  args=(--preset paper --experiments off --particles 300 --t-age 2e5 --chunk 5e4 --t-col 2e3 --models 1,10)
   "$serial" "${args[@]}" --out "$work/serial" >"$work/serial.log"
   for np in 2 3; do
     d="$work/np$np"

@@ -1,4 +1,5 @@
-// examples/survey/config.hpp — a TOML config file (toml++), read strictly:
+// examples/common/config_file.hpp — a TOML config file (toml++), read
+// strictly, for the examples' programs (survey, fomalhaut):
 // the program names every key it knows when it opens the file, a key it
 // does not know is an error before anything is read (so a misspelt key is
 // never silently ignored, nor reported as the missing key it was meant to
@@ -6,6 +7,10 @@
 //   survey.toml: grid.planet_e = 1.2 must be in [0, 1)
 //   survey.toml: unknown key 'belt.partcles'
 //   survey.toml: run.t_end is missing (a number of years > 0)
+// Arrays of tables ([[model]], or planets = [{...}, {...}]) are read by
+// index: the known list names their keys with empty brackets
+// ("model[].planets[].mass"), the program asks for "model[1].planets[0].mass",
+// and a message names the entry ("model[1].planets[0].mass = -1 must be > 0").
 #pragma once
 
 #include <keeler/core/error.hpp>
@@ -22,12 +27,14 @@
 #include <string>
 #include <vector>
 
-namespace survey {
+namespace keeler_examples {
 
 class config_file {
  public:
   /// Opens file; known: every key (dotted) the program may read.
   config_file(const std::filesystem::path& file, std::set<std::string> known) : file_(file), known_(std::move(known)) {
+    if (!std::filesystem::is_regular_file(file))
+      throw keeler::invalid_input(file.string() + ": no such file (a TOML config file)");
     try {
       root_ = toml::parse_file(file.string());
     } catch (const toml::parse_error& e) {
@@ -79,6 +86,54 @@ class config_file {
     return out;
   }
 
+  /// An error naming the file, for a rule between keys (what: "key ... rule").
+  [[noreturn]] void reject(const std::string& what) const { fail(what); }
+
+  /// Whether key is given.
+  bool has(const std::string& key) { return node(key) != nullptr; }
+
+  /// The number of entries of the array at key (0 if it is missing); each
+  /// entry of an array of tables is read as key[i].name.
+  std::size_t entries(const std::string& key) {
+    const auto n = node(key);
+    if (!n) return 0;
+    const auto* a = n->as_array();
+    if (!a) fail(key + " must be a list");
+    return a->size();
+  }
+
+  /// A text at key, one of choices; missing: fallback, or an error if there is none.
+  std::string choice(const std::string& key, const std::vector<std::string>& choices,
+                     std::optional<std::string> fallback = std::nullopt) {
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+    const auto n = node(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(key + " is missing (one of " + list + ")");
+    }
+    if (!n->is_string()) fail(key + " must be one of " + list);
+    const std::string v = *n->value<std::string>();
+    for (const auto& c : choices)
+      if (v == c) return v;
+    fail(key + " = \"" + v + "\" must be one of " + list);
+  }
+
+  /// A text at key (any), or fallback.
+  std::string text(const std::string& key, const std::string& fallback) {
+    const auto n = node(key);
+    if (!n) return fallback;
+    if (!n->is_string()) fail(key + " must be a text in quotes");
+    return *n->value<std::string>();
+  }
+
+  /// A list of numbers at key, or fallback when it is missing.
+  std::vector<double> numbers_or(const std::string& key, std::vector<double> fallback, double lo, double hi,
+                                 const std::string& rule, bool open_lo = false) {
+    if (!node(key)) return fallback;
+    return numbers(key, lo, hi, rule, open_lo);
+  }
+
   /// A true/false value at key.
   bool flag(const std::string& key, bool fallback) {
     const auto n = node(key);
@@ -92,6 +147,18 @@ class config_file {
   toml::table root_;
   std::set<std::string> known_;
 
+  // The key with each [index] replaced by [] (how the known list names it).
+  static std::string pattern(const std::string& key) {
+    std::string out;
+    for (std::size_t i = 0; i < key.size(); ++i) {
+      out += key[i];
+      if (key[i] == '[') {
+        while (i + 1 < key.size() && key[i + 1] != ']') ++i;
+      }
+    }
+    return out;
+  }
+
   [[noreturn]] void fail(const std::string& what) const {
     throw keeler::invalid_input(file_.string() + ": " + what);
   }
@@ -102,7 +169,7 @@ class config_file {
     return s.str();
   }
   const toml::node* node(const std::string& key) {
-    if (!known_.count(key)) throw std::logic_error("config_file: key '" + key + "' is not in the known list");
+    if (!known_.count(pattern(key))) throw std::logic_error("config_file: key '" + key + "' is not in the known list");
     return root_.at_path(key).node();
   }
   double scalar(const std::string& key, const toml::node* n) const {
@@ -119,11 +186,17 @@ class config_file {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (const auto* sub = v.as_table()) {
         walk(*sub, key);
-      } else if (!known_.count(key)) {
+      } else if (const auto* a = v.as_array(); a && !a->empty() && a->front().is_table()) {
+        for (std::size_t i = 0; i < a->size(); ++i) {
+          const std::string entry = key + "[" + std::to_string(i) + "]";
+          if (!a->get(i)->is_table()) fail(entry + " must be a table like the list's first entry");
+          walk(*a->get(i)->as_table(), entry);
+        }
+      } else if (!known_.count(pattern(key))) {
         fail("unknown key '" + key + "'");
       }
     }
   }
 };
 
-}  // namespace survey
+}  // namespace keeler_examples
