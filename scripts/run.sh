@@ -4,7 +4,7 @@
 #
 #   bash scripts/run.sh                     # the paper: 10^4 parents, 10^8 yr, all models
 #   bash scripts/run.sh --preset quick      # a one-minute check of the pipeline
-#   bash scripts/run.sh --preset calibrate  # a_pl found for a_half = 133 au (sec. 3.2.2), ~1.5 h
+#   bash scripts/run.sh --preset calibrate  # a_pl found for a_half = 133 au (sec. 3.2.2), ~80 min on 2 Zen 3 cores
 #   bash scripts/run.sh my_disk.toml        # a run described by your own file
 #
 # A preset is examples/fomalhaut/<preset>.toml. Arguments go to the program

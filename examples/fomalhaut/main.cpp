@@ -5,7 +5,7 @@
 //   fomalhaut [RUN.toml | --preset paper|quick|calibrate|two_planets]
 //             [--models 0.1,0.3] [--out DIR] [--threads N] [--particles N]
 //             [--t-age YR] [--t-col YR] [--chunk YR] [--seed N]
-//             [--e-pl table|rule] [--hill-check step|end]
+//             [--e-pl table|rule] [--hill-check end|step]
 //             [--experiments on|off] [--calibrate on|off] [--quiet]
 //
 // A preset is examples/fomalhaut/<preset>.toml; the options override the
