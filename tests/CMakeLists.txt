@@ -40,8 +40,7 @@ add_executable(keeler_tests
   io/checkpoint.test.cpp
   keeler.test.cpp
   examples/fomalhaut.test.cpp
-  examples/fomalhaut_config.test.cpp
-  examples/fomalhaut_calibration.test.cpp)
+  examples/fomalhaut_config.test.cpp)
 target_link_libraries(keeler_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
 target_include_directories(keeler_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
 # The example's run files are TOML (toml++, header-only).
@@ -55,12 +54,15 @@ target_compile_definitions(keeler_tests PRIVATE
 catch_discover_tests(keeler_tests)
 
 # The Fomalhaut calibration run for real at small scale (about a minute):
-# its own executable, label "long" (CI's sanitizer step leaves it out: under
-# ASan it would take ten).
-add_executable(keeler_long_tests main.test.cpp examples/fomalhaut_calibration_run.test.cpp)
-target_link_libraries(keeler_long_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
-target_include_directories(keeler_long_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
-catch_discover_tests(keeler_long_tests PROPERTIES LABELS long TIMEOUT 900)
+# its own executable, label "long" (CI's sanitizer step does not build it:
+# under ASan it would take ten).
+option(KEELER_LONG_TESTS "Build the long tests (keeler_long_tests, label long)" ON)
+if(KEELER_LONG_TESTS)
+  add_executable(keeler_long_tests main.test.cpp examples/fomalhaut_calibration_run.test.cpp)
+  target_link_libraries(keeler_long_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
+  target_include_directories(keeler_long_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+  catch_discover_tests(keeler_long_tests PROPERTIES LABELS long TIMEOUT 900)
+endif()
 
 # Every public header compiles on its own: one translation unit per header.
 file(GLOB_RECURSE keeler_public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include
