@@ -46,6 +46,7 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -204,15 +205,28 @@ inline std::vector<keeler::massive_body<>> planets_start(const model& m, const s
 struct forced_orbit {
   double e = 0, varpi = 0;
 };
-inline forced_orbit forced_at(const model& m, const settings& s, double a) {
-  if (m.others.empty()) return {keeler::forced_eccentricity(m.a_pl, e_pl(m, s), a), 0.0};
-  std::vector<keeler::secular_planet<>> sp = {{m.m_pl_mj * keeler::constants::jupiter_mass, m.a_pl, e_pl(m, s)}};
-  for (const auto& p : m.others)
-    sp.push_back({p.m_mj * keeler::constants::jupiter_mass, p.a, p.e, p.varpi, p.inc, p.Omega});
-  const keeler::laplace_lagrange<> ll(s.m_star, sp);
-  const auto v = ll.forced(a, 0.0);
-  return {std::hypot(v.h, v.k), std::atan2(v.h, v.k)};
-}
+/// forced_at for one model, its Laplace-Lagrange system (with more than one
+/// planet) built once: call it with a.
+class forced_field {
+ public:
+  forced_field(const model& m, const settings& s) : a_pl_(m.a_pl), e_pl_(e_pl(m, s)) {
+    if (m.others.empty()) return;
+    std::vector<keeler::secular_planet<>> sp = {{m.m_pl_mj * keeler::constants::jupiter_mass, m.a_pl, e_pl_}};
+    for (const auto& p : m.others)
+      sp.push_back({p.m_mj * keeler::constants::jupiter_mass, p.a, p.e, p.varpi, p.inc, p.Omega});
+    ll_.emplace(s.m_star, sp);
+  }
+  forced_orbit operator()(double a) const {
+    if (!ll_) return {keeler::forced_eccentricity(a_pl_, e_pl_, a), 0.0};
+    const auto v = ll_->forced(a, 0.0);
+    return {std::hypot(v.h, v.k), std::atan2(v.h, v.k)};
+  }
+
+ private:
+  double a_pl_, e_pl_;
+  std::optional<keeler::laplace_lagrange<>> ll_;
+};
+inline forced_orbit forced_at(const model& m, const settings& s, double a) { return forced_field(m, s)(a); }
 
 /// Step 1's initial test particles (sec. 3.1.1), ids 0..N-1, heliocentric.
 /// Returns also each particle's initial inclination (for the inclination
@@ -225,12 +239,13 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
   keeler::particle_batch<> b;
   b.reserve(s.particles);
   if (inclinations) inclinations->assign(s.particles, 0.0);
+  const forced_field forced_of(m, s);
   for (std::size_t k = 0; k < s.particles; ++k) {
     const double a = m.a_min + (s.a_max - m.a_min) * u01();
     const double inc = s.i_max * u01();
     const double Omega = two_pi * u01();
     const double M = two_pi * u01();
-    const auto forced = forced_at(m, s, a);
+    const auto forced = forced_of(a);
     const double e = s.circular_parents ? 0.0 : forced.e;
     // varpi = Omega + omega = the forced varpi (mod 2 pi; 0 for one planet)
     double omega = Omega > 0 ? two_pi - Omega : 0.0;
@@ -733,10 +748,13 @@ inline edge_run edge_of(const model& m, const settings& s, const fs::path& dir, 
   for (std::size_t i = 0; i < n; ++i) parent[s1.survivors.id(i)] = i;
   std::vector<std::size_t> owner(all.size());
   std::vector<keeler::orbital_elements<>> wires(all.size());
+  std::vector<std::vector<std::size_t>> of_beta(beta_list.size());  // each beta's grains, in order
   for (std::size_t i = 0; i < all.size(); ++i) {
     owner[i] = parent.at(all.id(i) / 100);  // grain_id: parent id * 100 + beta index
     wires[i] = keeler::grain_elements(all, i, gm_star(s));
+    of_beta.at(beta_index(all.id(i))).push_back(i);
   }
+  const auto g = grid(s);
   std::mt19937_64 rng(s.seed ^ 0xb0075ull);
   double sum = 0, sum2 = 0;
   for (int b = 0; b < bootstrap; ++b) {
@@ -744,12 +762,12 @@ inline edge_run edge_of(const model& m, const settings& s, const fs::path& dir, 
     for (std::size_t j = 0; j < n; ++j) count[std::min(n - 1, std::size_t(keeler::uniform(rng, 0.0, double(n))))] += 1;
     std::vector<keeler::beta_profile<double>> drawn;
     for (std::size_t k = 0; k < beta_list.size(); ++k) {
-      keeler::wire_binner<> wb(grid(s), s.segments);
-      for (std::size_t i = 0; i < all.size(); ++i)
-        if (beta_index(all.id(i)) == k && count[owner[i]] > 0) wb.add(wires[i], count[owner[i]]);
+      keeler::wire_binner<> wb(g, s.segments);
+      for (const std::size_t i : of_beta[k])
+        if (count[owner[i]] > 0) wb.add(wires[i], count[owner[i]]);
       drawn.push_back({beta_list[k], wb.surface_density()});
     }
-    const double a = keeler::measure_profile(grid(s), keeler::optical_depth(drawn, s.q)).a_half;
+    const double a = keeler::measure_profile(g, keeler::optical_depth(drawn, s.q)).a_half;
     sum += a, sum2 += a * a;
   }
   const double mean = sum / bootstrap;

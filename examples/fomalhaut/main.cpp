@@ -353,6 +353,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
     // <a>, to tell a dispersion that grows with M_pl from selection by survival.
     std::vector<double> all, inner, outer;
     std::size_t raised = 0, inside = 0, near = 0, near_raised = 0, aligned = 0;
+    const forced_field forced_of(m, s);
     for (std::size_t i = 0; i < s1.survivors.size(); ++i) {
       const auto el = keeler::elements_from_state(s1.survivors.state(i), gm_star(s));
       const double i0 = inc0[std::size_t(s1.survivors.id(i))], di = el.inc - i0;
@@ -363,7 +364,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       for (std::size_t q = 0; q < avg.names.size(); ++q) avg.columns[q].push_back(row[q]);
       if (!(mean_a[i] < 150)) continue;
       const double varpi = std::remainder(el.Omega + el.omega, 2 * std::numbers::pi);
-      const auto forced = forced_at(m, s, mean_a[i]);
+      const auto forced = forced_of(mean_a[i]);
       const double ef = forced.e;
       const double free = std::hypot(el.e * std::cos(varpi) - ef * std::cos(forced.varpi),
                                      el.e * std::sin(varpi) - ef * std::sin(forced.varpi));
@@ -392,7 +393,7 @@ model_result run_model(const model& m, const settings& s, const fs::path& dir) {
       // (2 e_forced ~ 0.22): conjunctions "never occur at periastron ...
       // at apoapse, when the bodies are well separated by about 27 AU".
       const double a76 = resonance_a(m, s, 7, 6);
-      r.conj_e = 0.8 * 2 * forced_at(m, s, a76).e;
+      r.conj_e = 0.8 * 2 * forced_of(a76).e;
       std::vector<double> f, sep;
       std::vector<char> seen(s1.survivors.size(), 0);
       keeler::csv_table ct;
@@ -747,7 +748,7 @@ void write_summary(const fs::path& out, const options& o, const std::vector<mode
       for (auto [p, qq] : {std::pair{7, 6}, {6, 5}, {5, 4}, {9, 7}, {4, 3}})
         if (x.p == p && x.q == qq)
           md << "| " << p << ":" << qq << " | " << fmt(x.a, "%.1f") << " | " << fmt(x.count, "%.0f") << " | "
-             << fmt(x.expected, "%.1f") << " | " << fmt(x.expected > 0 ? x.count / x.expected : NAN, "%.2f") << " |\n";
+             << fmt(x.expected, "%.1f") << " | " << (x.expected > 0 ? fmt(x.count / x.expected, "%.2f") : std::string("—")) << " |\n";
     // Occupied: at least 5 parents and more than 1.5 times the
     // neighbourhood's count (here mostly empty: or than 1.5).
     std::string full;
