@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(keeler_benchmarks kepler_drift.bench.cpp wisdom_holman.bench.cpp secular.bench.cpp
-                                 disk.bench.cpp bulirsch_stoer.bench.cpp main.bench.cpp)
+                                 disk.bench.cpp bulirsch_stoer.bench.cpp operations.bench.cpp main.bench.cpp)
 target_include_directories(keeler_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(keeler_benchmarks PRIVATE keeler::keeler keeler_project_options
                       benchmark::benchmark)
@@ -18,7 +18,7 @@ endif()
 # linked to keeler_project_options: its -march would come after this one.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_library(keeler_benchmarks_x86_64_v3 OBJECT kepler_drift.bench.cpp wisdom_holman.bench.cpp secular.bench.cpp
-                                                 disk.bench.cpp bulirsch_stoer.bench.cpp main.bench.cpp)
+                                                 disk.bench.cpp bulirsch_stoer.bench.cpp operations.bench.cpp main.bench.cpp)
   target_include_directories(keeler_benchmarks_x86_64_v3 PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(keeler_benchmarks_x86_64_v3 PRIVATE keeler::keeler benchmark::benchmark)
   target_compile_options(keeler_benchmarks_x86_64_v3 PRIVATE -O2 -march=x86-64-v3 -fno-math-errno -Wall -Wextra)

@@ -102,6 +102,33 @@ TEST_CASE("polynomial sincos against the C library", "[kepler_drift][sincos]") {
   CHECK(masks_differ == 0);
 }
 
+TEST_CASE("polynomial sincos gives 1 - cos x without cancellation", "[kepler_drift][sincos]") {
+  // The drift's f and g need 1 - cos x at small x (x: the step's change of
+  // eccentric anomaly), where 1 - (cos x) loses ~eps / x^2 of itself. The
+  // reference is 2 sin^2(x/2) in long double, free of that cancellation.
+  std::mt19937_64 rng(6);
+  keeler_test::uniform_real u01(0, 1);
+  double worst_rel = 0, worst_abs = 0;
+  int masks_differ = 0;
+  for (int k = 0; k < 200000; ++k) {
+    // |x| log-uniform from 1e-12 to pi (relative error), and uniform to 1e3 (absolute).
+    const double x = (k % 2 ? 1 : -1) * std::pow(10.0, -12 + (12 + std::log10(pi)) * u01(rng));
+    const auto sc = keeler::detail::polynomial_sincos(x);
+    const auto sp = keeler::detail::polynomial_sincos<false>(x);
+    masks_differ += std::bit_cast<std::uint64_t>(sc.omc) != std::bit_cast<std::uint64_t>(sp.omc);
+    const long double h = std::sin((long double)x / 2), ref = 2 * h * h;
+    worst_rel = std::max(worst_rel, double(std::abs((sc.omc - ref) / ref)));
+    const double w = 1e3 * (2 * u01(rng) - 1);
+    const long double hw = std::sin((long double)w / 2);
+    worst_abs = std::max(worst_abs, double(std::abs(keeler::detail::polynomial_sincos(w).omc - 2 * hw * hw)));
+  }
+  INFO("1 - cos x: worst rel error " << worst_rel / eps<double> << " eps for |x| <= pi, abs "
+                                     << worst_abs / eps<double> << " eps for |x| <= 1e3");
+  CHECK(worst_rel < 3 * eps<double>);
+  CHECK(worst_abs < 2 * eps<double>);
+  CHECK(masks_differ == 0);
+}
+
 TEST_CASE("drift matches analytic mean-anomaly propagation for ellipses", "[kepler_drift]") {
   std::mt19937_64 rng(21);
   keeler_test::uniform_real u01(0, 1);
@@ -230,6 +257,54 @@ TEST_CASE("energy and angular momentum are conserved to ~1e-14", "[kepler_drift]
   CHECK(worst_h < 1e-14);
   // (seen: up to ~110.)
   CHECK(worst_scaled < 256);
+}
+
+TEST_CASE("the drift's round-off does not drift the energy", "[kepler_drift][batch]") {
+  // Over many steps a Kepler drift's energy error must be a random walk of
+  // ~eps per step, with no mean: a bias of b per step becomes b N in the
+  // energy and b N^2 in the phase. The mean of N steps has a standard error
+  // of rms / sqrt(N) (~1e-18 here), so a mean below 6e-18 is consistent
+  // with none. (A product by 1/n assembled from a^2 sqrt(GM/a)/GM in g gave
+  // 2.0e-17, 18 standard errors: the rounding of 1/GM is the same every
+  // step.) The ANCHORS planet's orbit (dt = 15000 d, dM = 0.34, e = 0.123),
+  // scalar and batched, in long double.
+  const double gm = keeler_test::anchors::gm_star() + keeler_test::anchors::gm_planet();
+  const double dt = keeler_test::anchors::dt();
+  auto energy_l = [](double g, double x, double y, double z, double vx, double vy, double vz) {
+    using L = long double;
+    return L(0.5) * (L(vx) * vx + L(vy) * vy + L(vz) * vz) - L(g) / std::sqrt(L(x) * x + L(y) * y + L(z) * z);
+  };
+  auto s = keeler_test::anchors::planet();
+  long double sum = 0, sum2 = 0;
+  const int steps = 20000;
+  for (int k = 0; k < steps; ++k) {
+    const long double e0 = energy_l(gm, s.r.x(), s.r.y(), s.r.z(), s.v.x(), s.v.y(), s.v.z());
+    REQUIRE(keeler::kepler_drift(s, dt, gm).ok());
+    const long double de = (energy_l(gm, s.r.x(), s.r.y(), s.r.z(), s.v.x(), s.v.y(), s.v.z()) - e0) / std::abs(e0);
+    sum += de, sum2 += de * de;
+  }
+  const double mean = double(sum / steps), rms = double(std::sqrt(sum2 / steps));
+  // The batch: 256 ANCHORS particles, 100 steps each.
+  auto b = keeler_test::anchors::particles(256, 7);
+  const double gs = keeler_test::anchors::gm_star();
+  long double bsum = 0, bsum2 = 0;
+  std::size_t samples = 0;
+  for (int k = 0; k < 100; ++k) {
+    std::vector<long double> e0(b.size());
+    for (std::size_t i = 0; i < b.size(); ++i) e0[i] = energy_l(gs, b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]);
+    REQUIRE(keeler::kepler_drift(b, dt, gs).failed.empty());
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const long double de = (energy_l(gs, b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]) - e0[i]) / std::abs(e0[i]);
+      bsum += de, bsum2 += de * de, ++samples;
+    }
+  }
+  const double bmean = double(bsum / samples), brms = double(std::sqrt(bsum2 / samples));
+  WARN("energy change per drift step: scalar mean " << mean << ", rms " << rms << " (" << steps
+       << " steps); batch mean " << bmean << ", rms " << brms << " (" << samples << " steps)");
+  CHECK(std::abs(mean) < 6e-18);
+  CHECK(std::abs(bmean) < 6e-18);
+  CHECK(rms < 1.5 * eps<double>);
+  CHECK(brms < 1.5 * eps<double>);
 }
 
 TEST_CASE("dt of many periods", "[kepler_drift]") {

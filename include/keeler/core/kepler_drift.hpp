@@ -10,10 +10,12 @@
 //        F(x) = x - ec sin x + es (1 - cos x) - dM = 0,
 //        ec = e cos E0 = 1 - r0/a,  es = e sin E0 = (r0 . v0) / sqrt(GM a),
 //        dM = n dt reduced to [-pi, pi],  n = sqrt(GM / a^3),
-//    by a fixed number of Halley iterations from x = dM, then one Newton
-//    correction whose size decides whether the lane converged; sin and cos
-//    come from polynomial_sincos, so the whole kernel is straight-line
-//    arithmetic that the compiler vectorizes over particles. The Gauss f and
+//    by a fixed number of Halley iterations from the series inverse of F's
+//    Taylor polynomial, then one Newton correction whose size decides
+//    whether the lane converged; sin and cos come from polynomial_sincos
+//    (one call per iteration; the last iterate's by rotation through the
+//    small last step), so the whole kernel is straight-line arithmetic that
+//    the compiler vectorizes over particles. The Gauss f and
 //    g functions then give the new state:
 //        f = 1 - (a/r0)(1 - cos x),   g = dt - (x - sin x)/n,
 //        fdot = -(a/r0) n sin x / F'(x),   gdot = 1 - (1 - cos x)/F'(x),
@@ -68,6 +70,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <span>
@@ -100,6 +103,11 @@ namespace detail {
 /// then hands what is left to the universal solver, which is as exact but
 /// several times slower (the tests count each).
 inline constexpr int elliptic_fast_iterations = 1;
+/// The revision of the drift's arithmetic, part of the Wisdom-Holman map's
+/// checkpoint fingerprint: 2 since the kernel takes six divisions, two
+/// square roots and one sin/cos per lane (December 2026; results differ
+/// from revision 1 by round-off).
+inline constexpr int kepler_drift_revision = 2;
 inline constexpr int elliptic_rescue_iterations = 3;
 
 /// One particle through the elliptic kernel with Iterations Halley steps;
@@ -111,13 +119,23 @@ template <int Iterations, bool Masks = true, class T>
                                                        T gm, T dt) {
   using std::sqrt, std::abs, std::nearbyint;
   constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
+  // Divisions and square roots are what a lane's time goes to (docs/
+  // wisdom_holman.md, "Operations per particle-step"), so the kernel takes
+  // each quantity from those already made: six divisions (1/GM, 1/r0,
+  // 1/(1 - ec), the Halley step, 1/F'(x) for the check, g's 1/n; 1/GM is
+  // hoisted out of the loop when all lanes share GM), two square roots, one
+  // sin/cos per Halley step.
   const T r0 = sqrt(x * x + y * y + z * z);
   const T v2 = vx * vx + vy * vy + vz * vz;
   const T u = x * vx + y * vy + z * vz;
   const T inv_gm = T(1) / gm;
-  const T alpha_raw = T(2) / r0 - v2 * inv_gm;  // 1/a
-  const T ec_raw = r0 * v2 * inv_gm - T(1);      // e cos E0 = 1 - r0/a
-  const T es_raw = u * sqrt(alpha_raw * inv_gm);  // e sin E0 = r0.v0 / sqrt(GM a)
+  const T inv_r0 = T(1) / r0;
+  const T rv2 = r0 * v2 * inv_gm;    // r0 v0^2 / GM
+  const T ec_raw = rv2 - T(1);       // e cos E0 = 1 - r0/a
+  const T d1 = T(2) - rv2;           // 1 - ec = r0 / a (> 0.3 for e < 0.7)
+  const T alpha_raw = d1 * inv_r0;   // 1/a
+  const T sqrt_gm_alpha = sqrt(gm * alpha_raw);
+  const T es_raw = u * sqrt_gm_alpha * inv_gm;  // e sin E0 = r0.v0 / sqrt(GM a)
   // Moderate ellipses only: for e > 0.7 the f and g functions of this form
   // lose digits to cancellation near periapsis (g = ((r0/a) sin x +
   // es (1 - cos x))/n with es < 0), so such orbits go to the universal solver.
@@ -132,58 +150,66 @@ template <int Iterations, bool Masks = true, class T>
   const bool elliptic = (alpha_raw > T(0)) & (gm > T(0)) &
                         (ec_raw * ec_raw + es_raw * es_raw < T(0.49));
   const T alpha = alpha_raw, ec = ec_raw, es = es_raw;
-  const T sqrt_gm_alpha = sqrt(gm * alpha);
-  const T n = alpha * sqrt_gm_alpha;  // mean motion
+  const T inv_d1 = T(1) / d1;                 // a / r0
+  const T n = alpha * sqrt_gm_alpha;          // mean motion sqrt(GM / a^3)
   const T dm_raw = n * dt;
   const T dm = dm_raw - two_pi * nearbyint(dm_raw * (T(1) / two_pi));
-  // Start from the root of the cubic Taylor model of F about x = 0,
-  // (1 - ec) x + es x^2/2 + ec x^3/6 = dM, by fixed-point steps from
-  // x1 = dM / (1 - ec); its error is ~ e x^4 / 24 (~1e-5 for the paper's dust
-  // and planetesimals: e ~ 0.1, dM ~ 0.25). Where that start is not finite
-  // or lies more than 1.5 from dM (the root has |x - dM| <= 2 e < 1.4), the
-  // lane starts from dM itself, a value already computed (see above: a
-  // clip computed for that arm alone is what GCC sinks into a branch).
-  const T d1 = T(1) - ec;  // > 0.3 for e < 0.7
-  const T x1 = dm / d1;
-  const T x2 = dm / (d1 + T(0.5) * es * x1);
-  const T x3 = dm / (d1 + x2 * (T(0.5) * es + (T(1) / T(6)) * ec * x2));
-  const bool x3_ok = (x3 == x3) & (abs(x3 - dm) <= T(1.5));  // finite and near
-  T xe = lane_select<Masks>(x3_ok, x3, dm);
+  // Start from the quartic Taylor model of F about x = 0, divided by
+  // 1 - ec: w = dM / (1 - ec) = x + A x^2 + B x^3 + C x^4 with A = es / (2
+  // (1 - ec)), B = ec / (6 (1 - ec)), C = -es / (24 (1 - ec)), inverted by
+  // its series (x = w - A w^2 + (2A^2 - B) w^3 + (5AB - 5A^3 - C) w^4 + ...;
+  // error ~ e w^5 / 10, ~1e-5 for the paper's dust and planetesimals: e ~ 0.1,
+  // dM ~ 0.25). Where that start is not finite, |w| > 1.2 or it lies more
+  // than 1.5 from dM (the root has |x - dM| <= 2 e < 1.4), the lane starts
+  // from dM itself, a value already computed (see above: a clip computed
+  // for that arm alone is what GCC sinks into a branch).
+  const T w = dm * inv_d1;
+  const T cA = T(0.5) * es * inv_d1, cB = (T(1) / T(6)) * ec * inv_d1, cC = (T(-1) / T(24)) * es * inv_d1;
+  const T xs = w * (T(1) + w * (-cA + w * ((T(2) * cA * cA - cB) + w * (T(5) * cA * (cB - cA * cA) - cC))));
+  const bool xs_ok = (xs == xs) & (abs(w) <= T(1.2)) & (abs(xs - dm) <= T(1.5));  // finite and near
+  T xe = lane_select<Masks>(xs_ok, xs, dm);
+  auto sc = polynomial_sincos<Masks>(xe);
+  T delta = T(0);
   for (int it = 0; it < Iterations; ++it) {
-    const auto sc = polynomial_sincos<Masks>(xe);
-    const T F = xe - ec * sc.s + es * (T(1) - sc.c) - dm;
+    if (it > 0) sc = polynomial_sincos<Masks>(xe);
+    const T F = xe - ec * sc.s + es * sc.omc - dm;
     const T F1 = T(1) - ec * sc.c + es * sc.s;
     const T F2 = ec * sc.s + es * sc.c;
     // Halley: x -= 2 F F1 / (2 F1^2 - F F2).
-    xe -= T(2) * F * F1 / (T(2) * F1 * F1 - F * F2);
+    delta = T(-2) * F * F1 / (T(2) * F1 * F1 - F * F2);
+    xe += delta;
   }
-  auto sc = polynomial_sincos<Masks>(xe);
-  // sin x and cos x with no cancellation in 1 - cos x and x - sin x for small x.
-  // 1 - cos x as s^2 / (1 + |c|) + (|c| - c): for c > 0 the first term
-  // alone, free of the cancellation in 1 - c; for c <= 0 it is 1 - |c| and
-  // the sum 1 + |c|, of positive terms. One formula for both, not a select
-  // between two: GCC sinks a value used by one arm of a select into a
-  // branch, and under -ftrapping-math only AVX-512 masking if-converts it
-  // back (with AVX2 the loop did not vectorize).
-  const T abs_c = abs(sc.c);
-  const T one_minus_c0 = sc.s * sc.s / (T(1) + abs_c) + (abs_c - sc.c);
-  const T F = xe - ec * sc.s + es * one_minus_c0 - dm;
-  const T F1 = T(1) - ec * sc.c + es * sc.s;  // = r / a > 0
+  // sin, cos and 1 - cos at the last iterate, by rotating those before it
+  // through the last Halley step delta, whose own sin and 1 - cos are short
+  // series (|delta| < 2^-8, checked: the terms left are below delta^7/5040
+  // ~ 1e-20); a lane whose last step is larger has not converged anyway.
+  const T d2 = delta * delta;
+  const T sin_d = delta * (T(1) - d2 * (T(1) / T(6)) * (T(1) - d2 * (T(1) / T(20))));
+  const T omc_d = d2 * T(0.5) * (T(1) - d2 * (T(1) / T(12)) * (T(1) - d2 * (T(1) / T(30))));
+  const T cos_d = T(1) - omc_d;
+  const T s1 = sc.s * cos_d + sc.c * sin_d;
+  const T c1 = sc.c * cos_d - sc.s * sin_d;
+  const T omc1 = sc.omc * cos_d + omc_d + sc.s * sin_d;  // 1 - cos(x + d) = (1 - cos d) + (1 - cos x) cos d + sin x sin d
+  const T F = xe - ec * s1 + es * omc1 - dm;
+  const T F1 = T(1) - ec * c1 + es * s1;  // = r / a > 0
+  const T F2 = ec * s1 + es * c1;
   // Final Newton correction, applied with sin/cos rotated to first order;
   // accepted when |dx| < 2^-34, which bounds the error left to dx^2 (1 + |F''/F'|) / 2.
-  const T dx = -F / F1;
-  const bool converged = (abs(dx) < T(5.8e-11)) & (F1 > T(0));
-  xe += dx;
-  const T s = sc.s + dx * sc.c;
-  const T c = sc.c - dx * sc.s;
-  const T one_minus_c = one_minus_c0 + dx * sc.s;
-  const T inv_F1n = T(1) / (T(1) - ec * c + es * s);  // a / r at the end
-  const T a_over_r0 = T(1) / (alpha * r0);
-  const T f = T(1) - a_over_r0 * one_minus_c;
+  const T inv_F1 = T(1) / F1;
+  const T dx = -F * inv_F1;
+  const bool converged = (abs(dx) < T(5.8e-11)) & (F1 > T(0)) & (abs(delta) < T(0.00390625));
+  const T s = s1 + dx * c1;
+  const T one_minus_c = omc1 + dx * s1;
+  const T inv_F1n = inv_F1 * (T(1) - dx * F2 * inv_F1);  // a / r at the end: 1 / F'(x + dx) to O(dx^2)
+  const T f = T(1) - inv_d1 * one_minus_c;
   // g = dt - (x - sin x)/n, written without the cancellation between dt and
   // x/n: by Kepler's equation it equals ((r0/a) sin x + es (1 - cos x)) / n.
-  const T g = ((r0 * alpha) * s + es * one_minus_c) / n;
-  const T fdot = -n * s * a_over_r0 * inv_F1n;
+  // (A division by n, not a product with 1/n made of a^2 sqrt(GM/a) / GM:
+  // that one carried the rounding of 1/GM, the same in every step, into g
+  // alone and biased the energy by 0.1 eps per step, 25 times the other
+  // forms; tests/integrate/wisdom_holman.test.cpp, forward and back.)
+  const T g = (d1 * s + es * one_minus_c) / n;
+  const T fdot = -n * s * inv_d1 * inv_F1n;
   const T gdot = T(1) - one_minus_c * inv_F1n;
   const bool ok = elliptic & converged;
   const T nx = f * x + g * vx, ny = f * y + g * vy, nz = f * z + g * vz;
@@ -447,12 +473,23 @@ struct alignas(64) drift_block {
   T gm[Lanes];
 };
 
+/// A lane's converged flag. Its width sets how many lanes GCC puts in one
+/// iteration of the vectorized loop (the narrowest type in the loop fills a
+/// vector): one byte made 32 lanes per iteration with AVX2, eight vectors
+/// per variable of the kernel and ~1800 spills to the stack in a body of
+/// 3200 instructions; eight bytes made 4 lanes, one vector each, no spills,
+/// but a single dependency chain of the whole kernel per iteration with
+/// nothing to overlap it; two bytes make 16 lanes, four independent chains
+/// and few spills, and were fastest (docs/wisdom_holman.md, "Operations per
+/// particle-step").
+using drift_flag = std::uint16_t;
+
 /// The vectorized loop over exactly Lanes lanes starting at the given
 /// pointers; ok[k] says whether lane k converged (else it is unchanged).
 template <int Iterations, std::size_t Lanes, class T, class GmOf>
 void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx,
                  T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
-                 unsigned char* __restrict ok) {
+                 drift_flag* __restrict ok) {
 KEELER_IVDEP
   for (std::size_t k = 0; k < Lanes; ++k)  // vectorizes: drift lanes (tests/vectorize)
     ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt);
@@ -470,11 +507,11 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
   T* pvx = batch.vx();
   T* pvy = batch.vy();
   T* pvz = batch.vz();
-  unsigned char ok[drift_block_lanes];
+  drift_flag ok[drift_block_lanes];
   // Lanes the fast pass leaves, gathered across blocks for the rescue pass.
   drift_block<T, drift_rescue_lanes> rescue;
   std::size_t rescue_index[drift_rescue_lanes];
-  unsigned char rescue_ok[drift_rescue_lanes];  // apart from ok: a flush happens mid-scan
+  drift_flag rescue_ok[drift_rescue_lanes];  // apart from ok: a flush happens mid-scan
   std::size_t nrescue = 0;
 
   auto universal = [&](std::size_t i) {

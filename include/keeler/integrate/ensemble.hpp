@@ -10,7 +10,8 @@
 // (io/checkpoint.hpp); every chunk starts from the checkpointed states —
 // also when nothing was interrupted — so a resumed run is bitwise the same
 // as an uninterrupted one. A checkpoint carries a fingerprint of the run
-// (the integrator's own: its kind, options and masses; the span, the chunk
+// (the integrator's own: its kind, options, masses and, for the
+// Wisdom-Holman map, the revision of the drift's arithmetic; the span, the chunk
 // and the starting particle count; and whatever the caller adds, e.g. the
 // seed of its initial conditions); continuing a checkpoint with another
 // fingerprint is refused. For the Wisdom-Holman map choose a chunk that is
@@ -187,8 +188,9 @@ inline void require_same_run(const std::vector<double>& stored, const std::vecto
                              const std::filesystem::path& dir, const char* where) {
   if (stored != fp)
     throw invalid_input(std::string(where) + ": the checkpoint in '" + dir.string() +
-                        "' belongs to a run with other settings (integrator, options, masses, span, chunk, "
-                        "particles or the caller's fingerprint): remove it or use another directory");
+                        "' belongs to a run with other settings (integrator, options, masses, the revision of its "
+                        "kernels' arithmetic, span, chunk, particles or the caller's fingerprint): remove it or use "
+                        "another directory");
 }
 
 /// The observer's times in chunk (a, b] (and a itself in the first chunk),

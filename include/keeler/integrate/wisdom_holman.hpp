@@ -301,9 +301,11 @@ class wisdom_holman {
   void reset_system(System s) { system_ = std::move(s); }
 
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
-  /// its kind, its step, whether it carries its planets, the masses.
+  /// its kind, its step, whether it carries its planets, the masses, and the
+  /// revision of the Kepler drift's arithmetic (a run resumed with another
+  /// would not be bitwise the run it continues).
   std::vector<double> fingerprint() const {
-    std::vector<double> f = {1.0, double(opt_.dt), own_planets ? 1.0 : 0.0};
+    std::vector<double> f = {1.0, double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision)};
     const auto m = detail::system_masses(system_);
     f.insert(f.end(), m.begin(), m.end());
     return f;

@@ -9,6 +9,8 @@
 //   products for |q| < 2^20), then the Taylor series of sin t to t^17 and
 //   cos t to t^18 (truncation below 1e-19 for |t| <= pi/4), and the quadrant
 //   q mod 4 picks +-sin t or +-cos t.
+// It also returns 1 - cos x, as t^2 (1/2! - t^2/4! + ...) in quadrant 0,
+// free of the cancellation of 1 - cos x near x = 0.
 // Accuracy: absolute error below 1.5 eps for |x| < 1e5, relative error below
 // 2 eps for |x| <= pi/4
 // (tests/core/kepler_drift.test.cpp); larger |x| loses ~eps |x| absolute,
@@ -27,6 +29,7 @@ namespace detail {
 template <class T>
 struct sin_cos {
   T s, c;
+  T omc;  ///< 1 - cos x without cancellation near x = 0 (see polynomial_sincos)
 };
 
 template <bool Masks = true, class T>
@@ -58,7 +61,8 @@ template <bool Masks = true, class T>
   pc = pc * -t2 + T(1.0L / 720.0L);                     // 1/6!
   pc = pc * -t2 + T(1.0L / 24.0L);                      // 1/4!
   pc = pc * -t2 + T(0.5L);                              // 1/2!
-  const T cos_t = T(1) - t2 * pc;
+  const T omc_t = t2 * pc;  // 1 - cos t, free of the cancellation in 1 - cos_t
+  const T cos_t = T(1) - omc_t;
   // Quadrant q mod 4 in floating point (exact for |q| < 2^52); nearbyint
   // rather than floor, which GCC does not vectorize under -ftrapping-math.
   // Quadrant q4 (q mod 4 in {-2, ..., 2}; -1 is quadrant 3, +-2 quadrant 2):
@@ -69,8 +73,11 @@ template <bool Masks = true, class T>
   const bool swap = (q4 == T(1)) | (q4 == T(-1));
   const bool neg_s = (q4 < T(0)) | (q4 > T(1.5));
   const bool neg_c = (q4 > T(0.5)) | (q4 < T(-1.5));
-  return {lane_negate_if<Masks>(neg_s, lane_select<Masks>(swap, cos_t, sin_t)),
-          lane_negate_if<Masks>(neg_c, lane_select<Masks>(swap, sin_t, cos_t))};
+  const T s = lane_negate_if<Masks>(neg_s, lane_select<Masks>(swap, cos_t, sin_t));
+  const T c = lane_negate_if<Masks>(neg_c, lane_select<Masks>(swap, sin_t, cos_t));
+  // 1 - cos x: t^2 pc in quadrant 0 (|x| <= pi/4 there: no cancellation),
+  // 1 - c elsewhere, where c <= cos(pi/4) and 1 - c >= 0.29 loses nothing.
+  return {s, c, lane_select<Masks>(q4 == T(0), omc_t, T(1) - c)};
 }
 
 }  // namespace detail
