@@ -166,7 +166,8 @@ template <int Iterations, bool Masks = true, class T>
   const T w = dm * inv_d1;
   const T cA = T(0.5) * es * inv_d1, cB = (T(1) / T(6)) * ec * inv_d1, cC = (T(-1) / T(24)) * es * inv_d1;
   const T xs = w * (T(1) + w * (-cA + w * ((T(2) * cA * cA - cB) + w * (T(5) * cA * (cB - cA * cA) - cC))));
-  const bool xs_ok = (xs == xs) & (abs(w) <= T(1.2)) & (abs(xs - dm) <= T(1.5));  // finite and near
+  const bool w_small = abs(w) <= T(1.2), xs_near = abs(xs - dm) <= T(1.5);
+  const bool xs_ok = (xs == xs) & w_small & xs_near;  // finite and near
   T xe = lane_select<Masks>(xs_ok, xs, dm);
   auto sc = polynomial_sincos<Masks>(xe);
   T delta = T(0);
@@ -197,7 +198,8 @@ template <int Iterations, bool Masks = true, class T>
   // accepted when |dx| < 2^-34, which bounds the error left to dx^2 (1 + |F''/F'|) / 2.
   const T inv_F1 = T(1) / F1;
   const T dx = -F * inv_F1;
-  const bool converged = (abs(dx) < T(5.8e-11)) & (F1 > T(0)) & (abs(delta) < T(0.00390625));
+  const bool dx_small = abs(dx) < T(5.8e-11), delta_small = abs(delta) < T(0.00390625);
+  const bool converged = dx_small & delta_small & (F1 > T(0));
   const T s = s1 + dx * c1;
   const T one_minus_c = omc1 + dx * s1;
   const T inv_F1n = inv_F1 * (T(1) - dx * F2 * inv_F1);  // a / r at the end: 1 / F'(x + dx) to O(dx^2)
