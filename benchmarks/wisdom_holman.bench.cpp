@@ -13,7 +13,9 @@
 //   WHFast (which ANCHORS.md measured at ~1.1x this kind of loop's cost on
 //   Zen 5), built with the same flags in the same run, so that the ratio
 //   BM_wisdom_holman_step / this holds on the machine at hand.
-// Counter ns_per_particle_step: wall time per particle per step.
+// Counter ns_per_particle_step: wall time per particle per step, counting
+// the particles left at the start of each 256-step call (both forms: the
+// scalar loop skips its removed particles, the map has dropped them).
 #include <keeler/keeler.hpp>
 
 #include "support/anchors_system.hpp"
@@ -58,7 +60,15 @@ void run(benchmark::State& st, unsigned threads) {
 void BM_wisdom_holman_step(benchmark::State& st) { run(st, 1); }
 void BM_wisdom_holman_step_threads(benchmark::State& st) { run(st, 2); }
 
-BENCHMARK(BM_wisdom_holman_step)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+// Fixed iteration counts (/1000: 100 calls, 25600 steps; /10000: 20 calls,
+// 5120 steps, all from the same start), the same for the map on one and on
+// two threads and for the scalar loop, so that all three time the same span
+// of the same system: with counts chosen by time, the faster runs went on
+// longer, to later states with fewer particles left and more of them on the
+// universal solver, and the ratios compared different work.
+constexpr int iterations_1000 = 100, iterations_10000 = 20;
+BENCHMARK(BM_wisdom_holman_step)->Arg(1000)->Iterations(iterations_1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wisdom_holman_step)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond);
 
 void BM_wisdom_holman_scalar_reference(benchmark::State& st) {
   const auto start = anchors::particles(std::size_t(st.range(0)), 2026);
@@ -73,6 +83,8 @@ void BM_wisdom_holman_scalar_reference(benchmark::State& st) {
   constexpr int steps_per_iteration = 256;
   double elapsed = 0, particle_steps = 0;
   for (auto _ : st) {
+    std::size_t live = 0;  // per live particle, as the map counts (its removed particles are gone)
+    for (auto g : gone) live += g == 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < steps_per_iteration; ++k) {
       benchmark::DoNotOptimize(keeler::kepler_drift(rp, vp, dt, gm_s + gm_p));
@@ -88,7 +100,7 @@ void BM_wisdom_holman_scalar_reference(benchmark::State& st) {
       }
     }
     elapsed += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    particle_steps += double(n) * steps_per_iteration;
+    particle_steps += double(live) * steps_per_iteration;
     benchmark::ClobberMemory();
   }
   std::size_t left = 0;
@@ -96,6 +108,7 @@ void BM_wisdom_holman_scalar_reference(benchmark::State& st) {
   st.counters["ns_per_particle_step"] = elapsed / particle_steps;
   st.counters["particles_left"] = double(left);
 }
-BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_wisdom_holman_step_threads)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(1000)->Iterations(iterations_1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wisdom_holman_step_threads)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace

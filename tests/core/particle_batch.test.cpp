@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 TEST_CASE("particle_batch stores states by index and keeps ids", "[particle_batch]") {
   keeler::particle_batch<> b;
@@ -32,6 +33,38 @@ TEST_CASE("remove_if drops particles and keeps the order of the rest", "[particl
   for (std::size_t i = 0; i < 6; ++i) {
     CHECK(b.id(i) == expect[i]);
     CHECK(b.x()[i] == double(expect[i]));
+  }
+}
+
+TEST_CASE("remove_if agrees with one-by-one erasure for every pattern of removals", "[particle_batch]") {
+  // Every removal pattern of 10 particles (all 1024: leading, trailing and
+  // adjacent runs, none and all removed) against erasing the flagged
+  // particles one at a time from plain vectors: every array moves with its
+  // particle, and pred is asked about each index once, in order.
+  constexpr int n = 10;
+  for (unsigned mask = 0; mask < (1u << n); ++mask) {
+    keeler::particle_batch<> b;
+    for (int i = 0; i < n; ++i)
+      b.push_back(100 + i, {1.0 * i, 2.0 * i, 3.0 * i}, {4.0 * i, 5.0 * i, 6.0 * i}, 0.01 * i);
+    std::vector<int> kept;
+    for (int i = 0; i < n; ++i)
+      if (!(mask >> i & 1u)) kept.push_back(i);
+    std::vector<std::size_t> asked;
+    const auto removed = b.remove_if([&](std::size_t i) {
+      asked.push_back(i);
+      return (mask >> i & 1u) != 0;
+    });
+    REQUIRE(removed == std::size_t(n) - kept.size());
+    REQUIRE(b.size() == kept.size());
+    for (std::size_t k = 0; k < asked.size(); ++k) REQUIRE(asked[k] == k);
+    REQUIRE(asked.size() == std::size_t(n));
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const double i = kept[k];
+      REQUIRE(b.id(k) == 100 + kept[k]);
+      REQUIRE(b.position(k) == keeler::vec3<>(i, 2 * i, 3 * i));
+      REQUIRE(b.velocity(k) == keeler::vec3<>(4 * i, 5 * i, 6 * i));
+      REQUIRE(b.beta()[k] == 0.01 * i);
+    }
   }
 }
 

@@ -1,5 +1,6 @@
-// The hot loops a user's build must vectorize: the batched Kepler drift and
-// the Wisdom-Holman kick, instantiated as the map instantiates them.
+// The hot loops a user's build must vectorize: the batched Kepler drift, the
+// Wisdom-Holman kick and the removal checks, instantiated as the map
+// instantiates them.
 // tests/vectorize/check.cmake compiles this with the compiler's
 // vectorization report and finds each loop marked "vectorizes:" in the
 // headers among the loops reported vectorized.
@@ -12,5 +13,12 @@ keeler::batch_drift_result drift(keeler::particle_batch<double>& b, double dt, d
 void kepler_map(keeler::particle_batch<double>& b) {
   const keeler::massive_body<> planet{0.0377, {{109, 0, 0}, {0, 0.96, 0}}};
   keeler::wisdom_holman wh(keeler::fixed_orbit_planets<>(90.8, {planet}), {.dt = 41.0});
+  wh.integrate(b, 0.0, 410.0);
+}
+
+void kepler_map_with_removal(keeler::particle_batch<double>& b) {
+  const keeler::massive_body<> planet{0.0377, {{109, 0, 0}, {0, 0.96, 0}}};
+  keeler::wisdom_holman wh(keeler::fixed_orbit_planets<>(90.8, {planet}), {.dt = 41.0}, keeler::no_force{},
+                           keeler::hill_or_distance(1000.0));
   wh.integrate(b, 0.0, 410.0);
 }

@@ -20,6 +20,7 @@
 #include <keeler/core/error.hpp>
 #include <keeler/core/vector.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -134,20 +135,24 @@ class particle_batch {
   }
 
   /// Removes every particle for which pred(i) is true, keeping the order of
-  /// the others. pred sees indices of the batch as it was before the call.
+  /// the others. pred sees indices of the batch as it was before the call
+  /// (it is called once per index, in increasing order). The kept particles
+  /// move run by run, a long run of each array by one block copy: a few
+  /// removals among many particles cost a few copies, not a branch per
+  /// particle and array (the Wisdom-Holman map compacts after every step
+  /// that removes one).
   template <class Pred>
   std::size_t remove_if(Pred pred) {
-    std::size_t out = 0;
     const std::size_t n = size();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (pred(i)) continue;
-      if (out != i) {
-        x_[out] = x_[i], y_[out] = y_[i], z_[out] = z_[i];
-        vx_[out] = vx_[i], vy_[out] = vy_[i], vz_[out] = vz_[i];
-        beta_[out] = beta_[i];
-        id_[out] = id_[i];
-      }
-      ++out;
+    std::size_t out = 0, i = 0;
+    while (i < n) {
+      while (i < n && pred(i)) ++i;  // removed: [.., i)
+      if (i == n) break;
+      std::size_t j = i + 1;  // pred(i) is false: kept [i, j)
+      while (j < n && !pred(j)) ++j;
+      if (out != i) move_run(i, j, out);
+      out += j - i;
+      i = j + 1;  // pred(j) was true (or j == n)
     }
     for (auto* a : arrays()) a->resize(out);
     id_.resize(out);
@@ -179,6 +184,26 @@ class particle_batch {
   }
 
  private:
+  // Particles [i, j) to [out, out + j - i), out < i: a long run by one block
+  // copy per array, a short one particle by particle (where a call per run
+  // and array would cost more than the moves: removals come dense early in
+  // a run, ~20% of a batch in one step). Not inlined: inlined into the
+  // map's step loop it cost that loop 2-4% at N = 1000 in GCC 12's code
+  // (docs/wisdom_holman.md, "Removal checks and compaction").
+  [[gnu::noinline]] void move_run(std::size_t i, std::size_t j, std::size_t out) {
+    if (j - i >= 64) {
+      for (auto* a : arrays()) std::copy(a->data() + i, a->data() + j, a->data() + out);
+      std::copy(id_.data() + i, id_.data() + j, id_.data() + out);
+      return;
+    }
+    for (std::size_t k = i; k < j; ++k, ++out) {
+      x_[out] = x_[k], y_[out] = y_[k], z_[out] = z_[k];
+      vx_[out] = vx_[k], vy_[out] = vy_[k], vz_[out] = vz_[k];
+      beta_[out] = beta_[k];
+      id_[out] = id_[k];
+    }
+  }
+
   std::array<aligned_vector<T>*, 7> arrays() { return {&x_, &y_, &z_, &vx_, &vy_, &vz_, &beta_}; }
 
   aligned_vector<T> x_, y_, z_, vx_, vy_, vz_, beta_;

@@ -134,7 +134,7 @@ struct hill_sphere_rule {
           body[i] = set ? bi : body[i];
         }
       } else {
-        for (std::size_t i = 0; i < p.n; ++i) {
+        for (std::size_t i = 0; i < p.n; ++i) {  // vectorizes: Hill-sphere removal (tests/vectorize)
           const T dx = p.x[i] - bx, dy = p.y[i] - by, dz = p.z[i] - bz;
           const bool set = (dx * dx + dy * dy + dz * dz < rh2) & (out[i] == removal_cause::none);
           out[i] = set ? cause : out[i];
@@ -161,10 +161,13 @@ struct beyond_distance_rule {
             std::int32_t*) const {
     const T sx = field.position[0].x(), sy = field.position[0].y(), sz = field.position[0].z();
     const T r2max = r_max * r_max;
-    for (std::size_t i = 0; i < p.n; ++i) {
+    for (std::size_t i = 0; i < p.n; ++i) {  // vectorizes: r_max removal (tests/vectorize)
       const T dx = p.x[i] - sx, dy = p.y[i] - sy, dz = p.z[i] - sz;
       const bool out_of_range = !(dx * dx + dy * dy + dz * dz <= r2max);  // NaN too
-      if (out_of_range && out[i] == removal_cause::none) out[i] = cause;
+      // A select, not a conditional store: the loop vectorizes (the store
+      // under an if kept it scalar, ~1 ns per particle-step of the map).
+      const bool set = out_of_range & (out[i] == removal_cause::none);
+      out[i] = set ? cause : out[i];
     }
   }
 };
