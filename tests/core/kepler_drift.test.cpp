@@ -461,6 +461,47 @@ TEST_CASE("splitting a batch anywhere changes no bit", "[kepler_drift][batch]") 
   }
 }
 
+TEST_CASE("the drift's 1/r^3 is that of the position it ends at on every path", "[kepler_drift][batch]") {
+  // The Wisdom-Holman kick takes its Kepler term's 1/r^3 from the drift:
+  // from the elliptic kernel's 1/r = (1/a)(a/r) where it finished a lane,
+  // from the end position for the rescue's and universal solver's lanes and
+  // for a failed solve. Each must equal 1/|r|^3 of the state the batch holds
+  // afterwards, and the states must be those of the drift without it.
+  auto start = anchors_batch(1000, 34);
+  for (std::size_t i = 5; i < start.size(); i += 37) {  // the rescue pass (e = 0.5) and the universal solver (0.8)
+    const double e = i % 2 ? 0.5 : 0.8;
+    start.assign(i, keeler::state_from_elements(orbital_elements<>{130, e, 0.1, 0.2, 0.3, double(i) * 0.01}, gm_star));
+  }
+  start.push_back(5000, keeler::state_from_elements(orbital_elements<>{-50, 3.0, 0.1, 0, 0, 0.5}, gm_star));
+  start.push_back(5001, cartesian_state<>{{1, 0, 0}, {0, 1e200, 0}});  // fails: left where it is
+  for (const double dt : {41.07, 41.07 * 8}) {
+    auto with = start, without = start;
+    std::vector<double> q(with.size(), std::numeric_limits<double>::quiet_NaN());
+    const auto rep = keeler::detail::kepler_drift_range(with, 0, with.size(), dt,
+                                                        [](std::size_t) { return gm_star; }, q.data());
+    const auto rep0 = keeler::kepler_drift(without, dt, gm_star);
+    REQUIRE(rep.failed == rep0.failed);
+    REQUIRE(rep.failed.size() == 1);
+    CHECK(rep.universal == rep0.universal);
+    CHECK(rep.universal > 1);
+    double worst = 0;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < with.size(); ++i) {
+      differ += with.position(i) != without.position(i) || with.velocity(i) != without.velocity(i);
+      const long double r = with.position(i).cast<long double>().norm();
+      worst = std::max(worst, double(std::abs(q[i] * r * r * r - 1)) / eps<double>);
+    }
+    INFO("dt = " << dt << ": worst |q r^3 - 1| = " << worst << " eps");
+    CHECK(differ == 0);
+    // 1/r from the kernel carries the roundings of 1/a and a/r and the end
+    // position its own (up to ~2.5 eps of 1/r between the two), cubed: over
+    // 10^5 ANCHORS lanes the median was 1.4 eps, the largest 8.4 eps (mean
+    // +0.035 eps: the kick's Kepler term as a GM larger by ~1e-17, which
+    // is conservative). The kick's own 1/(r^2 sqrt(r^2)) is ~1.5 eps.
+    CHECK(worst <= 10);
+  }
+}
+
 TEST_CASE("a failed solve is reported and leaves the state unchanged", "[kepler_drift]") {
   // |v| = 1e200 au/yr: v^2 overflows, no finite orbit can be computed.
   cartesian_state<> s{{1, 0, 0}, {0, 1e200, 0}};

@@ -22,3 +22,12 @@ void kepler_map_with_removal(keeler::particle_batch<double>& b) {
                            keeler::hill_or_distance(1000.0));
   wh.integrate(b, 0.0, 410.0);
 }
+
+// The map's own planets (barycentric): the drift hands the kick 1/r^3 for
+// its Kepler term.
+void nbody_map(keeler::particle_batch<double>& b) {
+  const keeler::massive_body<> planet{0.0377, {{109, 0, 0}, {0, 0.96, 0}}};
+  keeler::wisdom_holman wh(keeler::nbody_planets<>(90.8, {planet}), {.dt = 41.0}, keeler::no_force{},
+                           keeler::hill_or_distance(1000.0));
+  wh.integrate(b, 0.0, 410.0);
+}

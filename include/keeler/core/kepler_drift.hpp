@@ -116,7 +116,7 @@ inline constexpr int elliptic_rescue_iterations = 3;
 /// vectorizes.
 template <int Iterations, bool Masks = true, class T>
 [[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz,
-                                                       T gm, T dt) {
+                                                       T gm, T dt, T& inv_r) {
   using std::sqrt, std::abs, std::nearbyint;
   constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
   // Divisions and square roots are what a lane's time goes to (docs/
@@ -213,6 +213,9 @@ template <int Iterations, bool Masks = true, class T>
   const T g = (d1 * s + es * one_minus_c) / n;
   const T fdot = -n * s * inv_d1 * inv_F1n;
   const T gdot = T(1) - one_minus_c * inv_F1n;
+  // 1/r at the end, (1/a)(a/r): what a kick's Kepler term needs, without a
+  // square root and a division of its own (garbage where the lane fails).
+  inv_r = alpha * inv_F1n;
   const bool ok = elliptic & converged;
   const T nx = f * x + g * vx, ny = f * y + g * vy, nz = f * z + g * vz;
   const T nvx = fdot * x + gdot * vx, nvy = fdot * y + gdot * vy, nvz = fdot * z + gdot * vz;
@@ -221,6 +224,14 @@ template <int Iterations, bool Masks = true, class T>
   x = lane_select<Masks>(ok, nx, x), y = lane_select<Masks>(ok, ny, y), z = lane_select<Masks>(ok, nz, z);
   vx = lane_select<Masks>(ok, nvx, vx), vy = lane_select<Masks>(ok, nvy, vy), vz = lane_select<Masks>(ok, nvz, vz);
   return ok;
+}
+
+/// The lane kernel without the end's 1/r (the compiler drops its product).
+template <int Iterations, bool Masks = true, class T>
+[[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz,
+                                                       T gm, T dt) {
+  T inv_r;
+  return drift_elliptic_lane<Iterations, Masks>(x, y, z, vx, vy, vz, gm, dt, inv_r);
 }
 
 /// Universal-variable G-functions G1, G2, G3 at X for energy parameter beta
@@ -488,20 +499,44 @@ using drift_flag = std::uint16_t;
 
 /// The vectorized loop over exactly Lanes lanes starting at the given
 /// pointers; ok[k] says whether lane k converged (else it is unchanged).
-template <int Iterations, std::size_t Lanes, class T, class GmOf>
+/// With WithCube, q[k] = 1/r^3 at the end of lane k (where it converged).
+template <int Iterations, std::size_t Lanes, bool WithCube = false, class T, class GmOf>
 void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx,
                  T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
-                 drift_flag* __restrict ok) {
+                 drift_flag* __restrict ok, T* __restrict q = nullptr) {
+  if constexpr (WithCube) {
 KEELER_IVDEP
-  for (std::size_t k = 0; k < Lanes; ++k)  // vectorizes: drift lanes (tests/vectorize)
-    ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt);
+    for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes with 1/r^3 (tests/vectorize)
+      T ir;
+      ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir);
+      q[k] = ir * ir * ir;
+    }
+  } else {
+KEELER_IVDEP
+    for (std::size_t k = 0; k < Lanes; ++k)  // vectorizes: drift lanes (tests/vectorize)
+      ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt);
+  }
+}
+
+/// 1/|r|^3 of a position, as a kick's central term computes it (for the
+/// lanes the elliptic kernel did not finish).
+template <class T>
+T inverse_cube_radius(T x, T y, T z) {
+  const T r2 = x * x + y * y + z * z;
+  return T(1) / (r2 * std::sqrt(r2));
 }
 
 /// The batched drift over [first, last) with gm_of(i) the central GM of
-/// particle i (the same for all, or one per particle for radiation).
+/// particle i (the same for all, or one per particle for radiation). With
+/// inv_r3 (indexed like the batch), inv_r3[i] = 1/r^3 at particle i's new
+/// position (the Wisdom-Holman kick's Kepler term): from the elliptic
+/// kernel's own 1/r where it finished the lane, else 1/|r|^3 of the
+/// position it ends at (the universal solver's, or the unchanged one of a
+/// failed solve).
 template <class T, class GmOf>
 batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t first,
-                                      std::size_t last, T dt, GmOf gm_of) {
+                                      std::size_t last, T dt, GmOf gm_of, T* inv_r3 = nullptr) {
+  const bool cube = inv_r3 != nullptr;
   batch_drift_result out;
   T* px = batch.x();
   T* py = batch.y();
@@ -512,6 +547,7 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
   drift_flag ok[drift_block_lanes];
   // Lanes the fast pass leaves, gathered across blocks for the rescue pass.
   drift_block<T, drift_rescue_lanes> rescue;
+  alignas(64) T rescue_q[drift_rescue_lanes];
   std::size_t rescue_index[drift_rescue_lanes];
   drift_flag rescue_ok[drift_rescue_lanes];  // apart from ok: a flush happens mid-scan
   std::size_t nrescue = 0;
@@ -528,12 +564,9 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
                           ", id " + std::to_string(batch.id(i)) + ")");
     }
     ++out.universal;
-    if (!res.ok()) {
-      out.failed.push_back(i);
-      return;
-    }
-    px[i] = r.x(), py[i] = r.y(), pz[i] = r.z();
-    pvx[i] = v.x(), pvy[i] = v.y(), pvz[i] = v.z();
+    if (!res.ok()) out.failed.push_back(i);  // r and v are unchanged
+    else px[i] = r.x(), py[i] = r.y(), pz[i] = r.z(), pvx[i] = v.x(), pvy[i] = v.y(), pvz[i] = v.z();
+    if (cube) inv_r3[i] = inverse_cube_radius(px[i], py[i], pz[i]);
   };
   auto run_rescue = [&] {
     for (std::size_t k = nrescue; k < drift_rescue_lanes; ++k) {  // pad with a real lane
@@ -542,9 +575,13 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
       rescue.gm[k] = rescue.gm[0];
     }
     const T* g = rescue.gm;
-    drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes>(
-        rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz,
-        [g](std::size_t k) { return g[k]; }, dt, rescue_ok);
+    const auto gm_k = [g](std::size_t k) { return g[k]; };
+    if (cube)
+      drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes, true>(
+          rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz, gm_k, dt, rescue_ok, rescue_q);
+    else
+      drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes>(
+          rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz, gm_k, dt, rescue_ok);
     for (std::size_t k = 0; k < nrescue; ++k) {
       const std::size_t i = rescue_index[k];
       if (!rescue_ok[k]) {
@@ -553,6 +590,7 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
       }
       px[i] = rescue.x[k], py[i] = rescue.y[k], pz[i] = rescue.z[k];
       pvx[i] = rescue.vx[k], pvy[i] = rescue.vy[k], pvz[i] = rescue.vz[k];
+      if (cube) inv_r3[i] = rescue_q[k];
     }
     nrescue = 0;
   };
@@ -560,8 +598,13 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
   for (std::size_t b = first; b < last; b += drift_block_lanes) {
     const std::size_t m = (last - b < drift_block_lanes) ? last - b : drift_block_lanes;
     if (m == drift_block_lanes) {  // a full block: in place
-      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b,
-                                            [&](std::size_t k) { return gm_of(b + k); }, dt, ok);
+      const auto gm_k = [&](std::size_t k) { return gm_of(b + k); };
+      if (cube)
+        drift_lanes<elliptic_fast_iterations, drift_block_lanes, true>(px + b, py + b, pz + b, pvx + b, pvy + b,
+                                                                       pvz + b, gm_k, dt, ok, inv_r3 + b);
+      else
+        drift_lanes<elliptic_fast_iterations, drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b,
+                                                                 gm_k, dt, ok);
     } else {  // the last, partial block: through a padded local copy
       drift_block<T> blk;
       for (std::size_t k = 0; k < drift_block_lanes; ++k) {
@@ -571,11 +614,18 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
         blk.gm[k] = gm_of(i);
       }
       const T* g = blk.gm;
-      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
-                                            [g](std::size_t k) { return g[k]; }, dt, ok);
+      const auto gm_k = [g](std::size_t k) { return g[k]; };
+      alignas(64) T blk_q[drift_block_lanes];
+      if (cube)
+        drift_lanes<elliptic_fast_iterations, drift_block_lanes, true>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
+                                                                       gm_k, dt, ok, blk_q);
+      else
+        drift_lanes<elliptic_fast_iterations, drift_block_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
+                                                                 gm_k, dt, ok);
       for (std::size_t k = 0; k < m; ++k) {
         px[b + k] = blk.x[k], py[b + k] = blk.y[k], pz[b + k] = blk.z[k];
         pvx[b + k] = blk.vx[k], pvy[b + k] = blk.vy[k], pvz[b + k] = blk.vz[k];
+        if (cube) inv_r3[b + k] = blk_q[k];
       }
     }
     for (std::size_t k = 0; k < m; ++k) {

@@ -81,6 +81,18 @@ struct particle_central {
   const T* k;
   T operator()(std::size_t i) const { return k[i]; }
 };
+/// A central term whose 1/|r|^3 is already known per particle (q[i]: the
+/// Wisdom-Holman drift's own 1/r, cubed), k(i) q[i] r: no square root and
+/// no division of its own.
+template <class Central, class T>
+struct central_known_cube {
+  static constexpr bool active = true;
+  Central k;
+  const T* q;
+  T operator()(std::size_t i) const { return T(k(i)); }
+};
+template <class C>
+inline constexpr bool known_cube = requires(const C& c) { c.q; };
 
 /// B bodies seen at one time by every particle (shared positions), then the
 /// central term and the constant c: a[i] += (or =, if Assign) the sum. One
@@ -93,7 +105,12 @@ void point_mass_pass(std::size_t n, const T* __restrict x, const T* __restrict y
   for (std::size_t i = 0; i < n; ++i) {  // vectorizes: kick (tests/vectorize)
     T sx = -cx, sy = -cy, sz = -cz;
     for (std::size_t b = 0; b < B; ++b) add_point_mass(x[i], y[i], z[i], bx[b], by[b], bz[b], gm[b], sx, sy, sz);
-    if constexpr (Central::active) add_central(x[i], y[i], z[i], T(central(i)), sx, sy, sz);
+    if constexpr (known_cube<Central>) {
+      const T f = T(central(i)) * central.q[i];
+      sx += f * x[i], sy += f * y[i], sz += f * z[i];
+    } else if constexpr (Central::active) {
+      add_central(x[i], y[i], z[i], T(central(i)), sx, sy, sz);
+    }
     if constexpr (Assign) {
       ax[i] = sx, ay[i] = sy, az[i] = sz;
     } else {

@@ -11,7 +11,7 @@
 // also when nothing was interrupted — so a resumed run is bitwise the same
 // as an uninterrupted one. A checkpoint carries a fingerprint of the run
 // (the integrator's own: its kind, options, masses and, for the
-// Wisdom-Holman map, the revision of the drift's arithmetic; the span, the chunk
+// Wisdom-Holman map, the revisions of the drift's and the map's arithmetic; the span, the chunk
 // and the starting particle count; and whatever the caller adds, e.g. the
 // seed of its initial conditions); continuing a checkpoint with another
 // fingerprint is refused. For the Wisdom-Holman map choose a chunk that is

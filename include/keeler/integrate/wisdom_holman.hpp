@@ -97,6 +97,12 @@ struct wisdom_holman_stats {
 
 namespace detail {
 
+/// The revision of the map's own arithmetic (beside kepler_drift_revision),
+/// part of its checkpoint fingerprint: 2 since the kick's Kepler term takes
+/// 1/r^3 from the drift (December 18 2026; results differ from revision 1
+/// by round-off).
+inline constexpr int wisdom_holman_revision = 2;
+
 /// Jacobi coordinates of bodies 0..N from inertial ones (index 0 of the
 /// result: the barycentre). The same linear map transforms velocities and
 /// accelerations.
@@ -276,6 +282,9 @@ class wisdom_holman {
   static constexpr bool own_planets = is_nbody_planets_v<System>;
   static constexpr bool central = has_central_part_v<Force, T>;
   static constexpr bool velocity_dependent = Force::velocity_dependent;
+  // Whether the kick takes a Kepler term out (own planets: the drift's GM;
+  // a central policy: its phi G M_star): then the drift hands it 1/r^3.
+  static constexpr bool kepler_term = own_planets || central;
 
  public:
   /// The planetary system, the step and threads, the force policy beyond
@@ -302,10 +311,11 @@ class wisdom_holman {
 
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
   /// its kind, its step, whether it carries its planets, the masses, and the
-  /// revision of the Kepler drift's arithmetic (a run resumed with another
-  /// would not be bitwise the run it continues).
+  /// revisions of the Kepler drift's and the map's arithmetic (a run resumed
+  /// with others would not be bitwise the run it continues).
   std::vector<double> fingerprint() const {
-    std::vector<double> f = {1.0, double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision)};
+    std::vector<double> f = {1.0, double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision),
+                             double(detail::wisdom_holman_revision)};
     const auto m = detail::system_masses(system_);
     f.insert(f.end(), m.begin(), m.end());
     return f;
@@ -351,6 +361,7 @@ class wisdom_holman {
   struct alignas(128) chunk {
     particle_batch<T> p;
     aligned_vector<T> drift_gm;  // only with a central policy
+    aligned_vector<T> q;  // 1/r^3 at the positions the last drift ended at (kepler_term only)
     aligned_vector<T> ax, ay, az;  // position-dependent accelerations at the step end
     aligned_vector<T> vx, vy, vz;  // kicked velocities (copies)
     aligned_vector<T> bx, by, bz, mx, my, mz;  // midpoint kick: velocity-dependent part, midpoint velocities
@@ -371,9 +382,13 @@ class wisdom_holman {
 
   // The field's gravity with the drift's Kepler term taken out, plus the
   // force policy's terms (both kinds, or one kind), into the chunk's a.
+  // With q (the chunk's q, fresh from a drift to these positions), the
+  // Kepler term is k q r, with the drift's own 1/r: the square root and
+  // division of k r / |r|^3 are the drift's already (docs/wisdom_holman.md,
+  // "Operations per particle-step").
   template <int Part>  // 0: all terms; 1: gravity and position-only terms; 2: velocity-dependent terms only
   void accelerations(const body_field<T>& field, const chunk& c, const T* vx, const T* vy, const T* vz,
-                     T* ax, T* ay, T* az) const {
+                     T* ax, T* ay, T* az, const T* q = nullptr) const {
     const std::size_t n = c.p.size();
     const particle_view<T> pv{c.p.x(), c.p.y(), c.p.z(), vx, vy, vz, c.p.beta(), n};
     const acceleration_view<T> av{ax, ay, az, n};
@@ -383,13 +398,19 @@ class wisdom_holman {
       // star's pull minus what the drift carries), the indirect term.
       const std::size_t first = own_planets ? 0 : 1;
       const T kgm = own_planets ? field.kepler_gm : T(0);
+      const auto gravity = [&](auto k) {
+        if (q)
+          detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az,
+                                    detail::central_known_cube<decltype(k), T>{k, q}, field.frame_acceleration, true);
+        else
+          detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az, k,
+                                    field.frame_acceleration, true);
+      };
       if constexpr (central) {
         // drift_gm holds the drift GM (barycentric) or drift GM - G M_star (heliocentric).
-        detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az,
-                                  detail::particle_central<T>{c.drift_gm.data()}, field.frame_acceleration, true);
+        gravity(detail::particle_central<T>{c.drift_gm.data()});
       } else if constexpr (own_planets) {
-        detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az,
-                                  detail::shared_central<T>{kgm}, field.frame_acceleration, true);
+        gravity(detail::shared_central<T>{kgm});
       } else {
         detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az, detail::no_central{},
                                   field.frame_acceleration, true);
@@ -433,14 +454,17 @@ class wisdom_holman {
   }
 
   // The chunk's position-dependent accelerations at a step end (all of a
-  // for position-only forces, the position part otherwise).
-  void step_end_accelerations(const body_field<T>& field, chunk& c) const {
+  // for position-only forces, the position part otherwise); drifted: the
+  // positions are those the chunk's last drift ended at, and its q holds
+  // their 1/r^3.
+  void step_end_accelerations(const body_field<T>& field, chunk& c, bool drifted) const {
     const std::size_t n = c.p.size();
     c.ax.resize(n), c.ay.resize(n), c.az.resize(n);
+    const T* q = kepler_term && drifted ? c.q.data() : nullptr;
     if constexpr (velocity_dependent)
-      accelerations<1>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data());
+      accelerations<1>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data(), q);
     else
-      accelerations<0>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data());
+      accelerations<0>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data(), q);
   }
 
   // Kicks the chunk's velocities in place by tau.
@@ -471,13 +495,18 @@ class wisdom_holman {
 
   // The Kepler drift of a chunk by h (each particle about its own GM if the
   // policy is central).
+  // With a Kepler term in the kick, the drift also leaves 1/r^3 at the
+  // new positions in c.q.
   batch_drift_result drift(chunk& c, T h, T kepler_gm) const {
+    T* q = nullptr;
+    if constexpr (kepler_term) c.q.resize(c.p.size()), q = c.q.data();
     if constexpr (central) {
       const T* g = c.drift_gm.data();
       const T shift = own_planets ? T(0) : system_.gm_star();  // heliocentric drift_gm holds drift GM - G M_star
-      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [g, shift](std::size_t i) { return g[i] + shift; });
+      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [g, shift](std::size_t i) { return g[i] + shift; }, q);
     } else {
-      return kepler_drift(c.p, h, kepler_gm);
+      detail::check_drift_args("kepler_drift (batch)", h, kepler_gm);
+      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [kepler_gm](std::size_t) { return kepler_gm; }, q);
     }
   }
 
@@ -602,7 +631,7 @@ struct wisdom_holman<System, Force, Removal>::run {
         if (at0[o]->partial != T(0)) ghost_field(start, 0, at0[o]->partial, ghost[o]);
       detail::run_parallel(chunks.size(), [&](std::size_t c) {
         auto& ch = chunks[c];
-        wh.step_end_accelerations(f0, ch);
+        wh.step_end_accelerations(f0, ch, false);
         for (std::size_t o = 0; o < at0.size(); ++o) observe_chunk(f0, ch, T(0), *at0[o], ghost[o], snaps[o][c]);
         wh.kick_in_place(f0, ch, h1 / T(2));
       });
@@ -699,7 +728,7 @@ struct wisdom_holman<System, Force, Removal>::run {
     auto rep = wh.drift(g, o.partial, kepler_gm);
     (void)rep;  // a failed drift leaves that particle where it was; the run removes it
     const auto gf = ghost.view(o.t);
-    wh.step_end_accelerations(gf, g);
+    wh.step_end_accelerations(gf, g, true);
     wh.heliocentric_kicked(gf, g, o.partial / T(2), snap);
   }
 
@@ -713,7 +742,7 @@ struct wisdom_holman<System, Force, Removal>::run {
       const auto field = fields[k - k0 - 1].view(t);
       auto rep = wh.drift(c, hk, kepler_gm);
       universal += rep.universal;
-      wh.step_end_accelerations(field, c);
+      wh.step_end_accelerations(field, c, true);
       const std::size_t n = c.p.size();
       c.cause.assign(n, removal_cause::none);
       c.body.assign(n, -1);
