@@ -499,12 +499,12 @@ using drift_flag = std::uint16_t;
 
 /// The vectorized loop over exactly Lanes lanes starting at the given
 /// pointers; ok[k] says whether lane k converged (else it is unchanged).
-/// With WithCube, q[k] = 1/r^3 at the end of lane k (where it converged).
-template <int Iterations, std::size_t Lanes, bool WithCube = false, class T, class GmOf>
+/// With q, also q[k] = 1/r^3 at the end of lane k (where it converged).
+template <int Iterations, std::size_t Lanes, class T, class GmOf>
 void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx,
                  T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
-                 drift_flag* __restrict ok, T* __restrict q = nullptr) {
-  if constexpr (WithCube) {
+                 drift_flag* __restrict ok, T* __restrict q) {
+  if (q) {
 KEELER_IVDEP
     for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes with 1/r^3 (tests/vectorize)
       T ir;
@@ -575,13 +575,9 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
       rescue.gm[k] = rescue.gm[0];
     }
     const T* g = rescue.gm;
-    const auto gm_k = [g](std::size_t k) { return g[k]; };
-    if (cube)
-      drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes, true>(
-          rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz, gm_k, dt, rescue_ok, rescue_q);
-    else
-      drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes>(
-          rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz, gm_k, dt, rescue_ok);
+    drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes>(
+        rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz, [g](std::size_t k) { return g[k]; }, dt,
+        rescue_ok, cube ? rescue_q : nullptr);
     for (std::size_t k = 0; k < nrescue; ++k) {
       const std::size_t i = rescue_index[k];
       if (!rescue_ok[k]) {
@@ -598,13 +594,9 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
   for (std::size_t b = first; b < last; b += drift_block_lanes) {
     const std::size_t m = (last - b < drift_block_lanes) ? last - b : drift_block_lanes;
     if (m == drift_block_lanes) {  // a full block: in place
-      const auto gm_k = [&](std::size_t k) { return gm_of(b + k); };
-      if (cube)
-        drift_lanes<elliptic_fast_iterations, drift_block_lanes, true>(px + b, py + b, pz + b, pvx + b, pvy + b,
-                                                                       pvz + b, gm_k, dt, ok, inv_r3 + b);
-      else
-        drift_lanes<elliptic_fast_iterations, drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b,
-                                                                 gm_k, dt, ok);
+      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b,
+                                                               [&](std::size_t k) { return gm_of(b + k); }, dt, ok,
+                                                               cube ? inv_r3 + b : nullptr);
     } else {  // the last, partial block: through a padded local copy
       drift_block<T> blk;
       for (std::size_t k = 0; k < drift_block_lanes; ++k) {
@@ -614,14 +606,10 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
         blk.gm[k] = gm_of(i);
       }
       const T* g = blk.gm;
-      const auto gm_k = [g](std::size_t k) { return g[k]; };
       alignas(64) T blk_q[drift_block_lanes];
-      if (cube)
-        drift_lanes<elliptic_fast_iterations, drift_block_lanes, true>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
-                                                                       gm_k, dt, ok, blk_q);
-      else
-        drift_lanes<elliptic_fast_iterations, drift_block_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
-                                                                 gm_k, dt, ok);
+      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
+                                                               [g](std::size_t k) { return g[k]; }, dt, ok,
+                                                               cube ? blk_q : nullptr);
       for (std::size_t k = 0; k < m; ++k) {
         px[b + k] = blk.x[k], py[b + k] = blk.y[k], pz[b + k] = blk.z[k];
         pvx[b + k] = blk.vx[k], pvy[b + k] = blk.vy[k], pvz[b + k] = blk.vz[k];
