@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <cfenv>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -600,4 +601,34 @@ TEST_CASE("the hardest conics of the sweep: hyperbolas entering from far out", "
   }
   WARN("hardest conics, return leg against the long-double reference: worst " << worst_ref
        << " eps times its conditioning");
+}
+
+TEST_CASE("lane_floor is std::floor, bitwise, in every rounding mode", "[kepler_drift][lane_floor]") {
+  // The vector loops that find a table's piece (fixed orbits, ephemerides)
+  // take floor as nearbyint minus one where it rounded up: it must be
+  // std::floor exactly, for negative numbers, halves, near-integers, the
+  // range where doubles are all integers (>= 2^52), signed zeros and
+  // non-finite values.
+  std::mt19937_64 rng(23);
+  std::vector<double> x = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0x1p52, -0x1p52, 0x1p52 + 1, -(0x1p52 + 1),
+                           0x1p51 + 0.5, -(0x1p51 + 0.5), 0x1p53, -0x1p53, 1e300, -1e300, 5e-324, -5e-324,
+                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (int k = 0; k < 100000; ++k) {
+    const double m = std::ldexp(double(rng() >> 11), int(rng() % 120) - 110);  // magnitudes 2^-110 .. 2^62
+    x.push_back((k & 1) ? -m : m);
+    x.push_back(std::nextafter(std::round(x.back()), (k & 2) ? 1e300 : -1e300));  // next to an integer
+  }
+  const int modes[] = {FE_TONEAREST, FE_UPWARD, FE_DOWNWARD, FE_TOWARDZERO};
+  for (int mode : modes) {
+    std::fesetround(mode);
+    std::vector<double> got(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) got[i] = keeler::detail::lane_floor(x[i]);  // a loop that may vectorize
+    std::fesetround(FE_TONEAREST);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      differ += std::bit_cast<std::uint64_t>(got[i]) != std::bit_cast<std::uint64_t>(std::floor(x[i]));
+    INFO("rounding mode " << mode << ": " << differ << " of " << x.size() << " differ");
+    CHECK(differ == 0);
+  }
+  CHECK(std::isnan(keeler::detail::lane_floor(std::numeric_limits<double>::quiet_NaN())));
 }

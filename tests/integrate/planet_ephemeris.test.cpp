@@ -13,6 +13,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <vector>
 
 using keeler::vec3;
 using keeler_test::anchors;
@@ -191,4 +193,52 @@ TEST_CASE("dust around interacting planets: Bulirsch-Stoer on the ephemeris agre
        << d20 / d40 << "); fixed Kepler orbits vs the ephemeris " << dk);
   CHECK(d20 / d40 == Approx(4).epsilon(0.1));
   CHECK(dk > 10 * d40);
+}
+
+namespace {
+// planet_positions (the lanes' form: eight times in one vector loop, then
+// the rest one by one) against field_at (one time), bitwise, at the times
+// given: the same piece, the same u, the same Horner sum.
+template <class System>
+void check_lanes_against_field(const System& sys, const std::vector<double>& times) {
+  keeler::body_field_storage<> f;
+  std::vector<double> x(times.size()), y(times.size()), z(times.size()), r3(times.size());
+  for (std::size_t j = 0; j < sys.planets(); ++j) {
+    sys.planet_positions(j, times.size(), times.data(), x.data(), y.data(), z.data(), r3.data());
+    int differ = 0;
+    for (std::size_t l = 0; l < times.size(); ++l) {
+      sys.field_at(times[l], f);
+      differ += x[l] != f.position[j + 1].x() || y[l] != f.position[j + 1].y() || z[l] != f.position[j + 1].z();
+    }
+    INFO("planet " << j << ": " << differ << " of " << times.size() << " times differ");
+    CHECK(differ == 0);
+  }
+}
+}  // namespace
+
+TEST_CASE("the lanes' planet positions are the field's, bitwise, at any time", "[planet_ephemeris][fixed_orbits]") {
+  std::mt19937_64 rng(17);
+  SECTION("fixed orbits: before and after t0, far out, and at whole turns") {
+    const double gm_star = anchors::gm_star();
+    keeler::fixed_orbit_planets<> sys(gm_star, {{anchors::gm_planet(), anchors::planet()},
+                                                {0.5 * anchors::gm_planet(), keeler::state_from_elements(
+                                                     keeler::orbital_elements<>{70.0, 0.6, 0.01, 1.0, 2.0, 0.5}, gm_star)}});
+    std::uniform_real_distribution<double> near(-3000.0, 3000.0), far(-1e8, 1e8);
+    std::vector<double> t = {0.0, -0.0, 1e-300, -1e-300};
+    const double period = 2 * std::numbers::pi * std::sqrt(109.0 * 109.0 * 109.0 / gm_star);
+    for (int k = -5; k <= 5; ++k) t.push_back(k * period);  // whole turns of the first planet, near a piece boundary
+    for (int k = 0; k < 400; ++k) t.push_back(near(rng));
+    for (int k = 0; k < 101; ++k) t.push_back(far(rng));    // 516 times: 64 groups of eight and 4 alone
+    check_lanes_against_field(sys, t);
+  }
+  SECTION("an ephemeris: inside, on the pieces' boundaries, and clamped outside") {
+    const keeler::planet_ephemeris<> eph(jupiter_saturn(), -20.0, 60.0);
+    const double t0 = eph.t_begin(), L = eph.piece_length();
+    std::uniform_real_distribution<double> inside(t0, eph.t_end());
+    std::vector<double> t;
+    for (std::size_t k = 0; k <= eph.pieces(); k += 7) t.push_back(t0 + double(k) * L);  // boundaries
+    for (int k = 0; k < 300; ++k) t.push_back(inside(rng));
+    for (double out : {t0 - 5.0, t0 - 1e6, eph.t_end() + 3.0, eph.t_end() + 1e9}) t.push_back(out);
+    check_lanes_against_field(eph, t);
+  }
 }

@@ -31,3 +31,17 @@ void nbody_map(keeler::particle_batch<double>& b) {
                            keeler::hill_or_distance(1000.0));
   wh.integrate(b, 0.0, 410.0);
 }
+
+// Bulirsch-Stoer's lanes, each at its own time: the planets' positions from
+// the fixed orbits' table and from the table of planets that interact.
+void bulirsch_stoer_fixed(keeler::particle_batch<double>& b) {
+  const keeler::massive_body<> planet{0.0377, {{109, 0, 0}, {0, 0.96, 0}}};
+  keeler::bulirsch_stoer bs(keeler::fixed_orbit_planets<>(90.8, {planet}), {}, keeler::radiation_force<>{});
+  bs.integrate(b, 0.0, 410.0);
+}
+
+void bulirsch_stoer_ephemeris(keeler::particle_batch<double>& b) {
+  const keeler::massive_body<> planet{0.0377, {{109, 0, 0}, {0, 0.96, 0}}};
+  keeler::bulirsch_stoer bs(keeler::nbody_planets<>(90.8, {planet}), {}, keeler::radiation_force<>{});
+  bs.integrate(b, 0.0, 410.0);
+}

@@ -29,6 +29,7 @@
 
 #include <keeler/core/anomaly.hpp>
 #include <keeler/core/config.hpp>
+#include <keeler/core/detail/lane_select.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/forces/detail/piecewise_table.hpp>
@@ -39,6 +40,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -128,15 +130,15 @@ class fixed_orbit_planets {
                         T* __restrict y, T* __restrict z, T* __restrict inv_r3) const {
     constexpr std::size_t B = 8;
     const orbit& o = orbits_[j];
-    std::size_t seg[B];
+    std::int32_t seg[B];
     T u[B];
     std::size_t l0 = 0;
     for (; l0 + B <= n; l0 += B) {
-      for (std::size_t l = 0; l < B; ++l) seg[l] = locate(o, t[l0 + l], u[l]);
+      locate<B>(o, t + l0, seg, u);
       o.table.template positions<B>(seg, u, x + l0, y + l0, z + l0, inv_r3 + l0);
     }
     for (; l0 < n; ++l0) {
-      seg[0] = locate(o, t[l0], u[0]);
+      locate<1>(o, t + l0, seg, u);
       o.table.template positions<1>(seg, u, x + l0, y + l0, z + l0, inv_r3 + l0);
     }
   }
@@ -150,16 +152,31 @@ class fixed_orbit_planets {
     detail::piecewise_table<T> table;
   };
 
-  // The piece of time t and the variable u in [-1, 1] within it:
-  // w = M / (2 pi) mod 1 in piece units (multiplications only).
-  std::size_t locate(const orbit& o, T t, T& u) const {
+  // The pieces of B times t[l] and the variable u in [-1, 1] within each:
+  // w = M / (2 pi) mod 1 in piece units (multiplications only). One loop
+  // that vectorizes with AVX2 as with AVX-512: the piece is found as a
+  // double (lane_floor, not std::floor, and the orbit's numbers in locals,
+  // not loads that might alias the outputs) and converted to int32 (AVX2
+  // converts doubles to 32-bit integers in vector registers, not to 64-bit
+  // ones); segments <= max_segments.
+  template <std::size_t B>
+  void locate(const orbit& o, const T* __restrict t, std::int32_t* __restrict seg, T* __restrict u) const {
     constexpr T inv_two_pi = T(1) / (T(2) * std::numbers::pi_v<T>);
-    const T turns = (o.m0 + o.n * (t - t0_)) * inv_two_pi;
-    const T w = (turns - std::floor(turns)) * T(o.segments);
-    std::size_t seg = std::size_t(w);
-    if (seg >= o.segments) seg = o.segments - 1;
-    u = T(2) * (w - T(seg)) - T(1);
-    return seg;
+    const T pieces = T(o.segments), last = T(o.segments - 1), m0 = o.m0, n = o.n, t0 = t0_;
+#pragma GCC unroll 1  // a loop for the vectorizer, not eight scalar copies
+    for (std::size_t l = 0; l < B; ++l) {  // vectorizes: x86-64-v3, x86-64-v4
+      const T turns = (m0 + n * (t[l] - t0)) * inv_two_pi;
+      const T w = (turns - detail::lane_floor(turns)) * pieces;  // in [0, pieces]
+      const T f = detail::lane_floor(w);
+      const T s = detail::lane_select(f < last, f, last);  // a NaN time: the last piece
+      u[l] = T(2) * (w - s) - T(1);
+      seg[l] = std::int32_t(s);
+    }
+  }
+  std::size_t locate(const orbit& o, T t, T& u) const {
+    std::int32_t seg;
+    locate<1>(o, &t, &seg, &u);
+    return std::size_t(seg);
   }
 
   // The exact state at mean anomaly m (Kepler's equation, bracketed solver):

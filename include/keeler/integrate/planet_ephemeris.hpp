@@ -29,6 +29,7 @@
 #pragma once
 
 #include <keeler/core/config.hpp>
+#include <keeler/core/detail/lane_select.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/forces/detail/piecewise_table.hpp>
@@ -41,6 +42,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -130,15 +132,15 @@ class planet_ephemeris {
   void planet_positions(std::size_t j, std::size_t n, const T* __restrict t, T* __restrict x,
                         T* __restrict y, T* __restrict z, T* __restrict inv_r3) const {
     constexpr std::size_t B = 8;
-    std::size_t piece[B];
+    std::int32_t piece[B];
     T u[B];
     std::size_t l0 = 0;
     for (; l0 + B <= n; l0 += B) {
-      for (std::size_t l = 0; l < B; ++l) piece[l] = locate(t[l0 + l], u[l]);
+      locate<B>(t + l0, piece, u);
       tables_[j].template positions<B>(piece, u, x + l0, y + l0, z + l0, inv_r3 + l0);
     }
     for (; l0 < n; ++l0) {
-      piece[0] = locate(t[l0], u[0]);
+      locate<1>(t + l0, piece, u);
       tables_[j].template positions<1>(piece, u, x + l0, y + l0, z + l0, inv_r3 + l0);
     }
   }
@@ -166,6 +168,9 @@ class planet_ephemeris {
     detail::require_finite("planet_ephemeris::extend", "t0", t0);
     detail::require_finite("planet_ephemeris::extend", "t1", t1);
     const long lo = piece_index_floor(std::min(t0, t1)), hi = piece_index_ceil(std::max(t0, t1));
+    const long count = std::max(hi, k_max_) - std::min(lo, k_min_);
+    detail::require(count < 2147483647L, "planet_ephemeris::extend", "pieces", double(count),
+                    "must be < 2^31 (the span [t0, t1] over the piece length)");
     if (hi > k_max_) {
       for (long k = k_max_; k < hi; ++k) integrate_piece(forward_, k, +1, tables_);
       k_max_ = hi;
@@ -197,14 +202,28 @@ class planet_ephemeris {
   long piece_index_floor(T t) const { return long(std::floor((t - system_.epoch()) / length_)); }
   long piece_index_ceil(T t) const { return long(std::ceil((t - system_.epoch()) / length_)); }
 
-  // The piece of time t and u in [-1, 1] within it (clamped to the table).
+  // The pieces of B times t[l] and u in [-1, 1] within each (clamped to
+  // the table). One loop that vectorizes with AVX2 as with AVX-512: the
+  // piece is found as a double (lane_floor, not std::floor; exact, an
+  // integer) and converted to int32 (AVX2 converts doubles to 32-bit
+  // integers in vector registers, not to 64-bit ones; extend() keeps the
+  // count of pieces below 2^31).
+  template <std::size_t B>
+  void locate(const T* __restrict t, std::int32_t* __restrict piece, T* __restrict u) const {
+    const T first = T(k_min_), last = T(k_max_ - 1), epoch = system_.epoch(), length = length_;
+#pragma GCC unroll 1  // a loop for the vectorizer, not eight scalar copies
+    for (std::size_t l = 0; l < B; ++l) {  // vectorizes: x86-64-v3, x86-64-v4
+      const T w = (t[l] - epoch) / length;
+      const T f = detail::lane_floor(w);
+      const T k = detail::lane_select(f < first, first, detail::lane_select(f < last, f, last));  // NaN: last
+      u[l] = T(2) * (w - k) - T(1);
+      piece[l] = std::int32_t(k - first);
+    }
+  }
   std::size_t locate(T t, T& u) const {
-    const T w = (t - system_.epoch()) / length_;
-    long k = long(std::floor(w));
-    if (k < k_min_) k = k_min_;
-    if (k >= k_max_) k = k_max_ - 1;
-    u = T(2) * (w - T(k)) - T(1);
-    return std::size_t(k - k_min_);
+    std::int32_t piece;
+    locate<1>(&t, &piece, &u);
+    return std::size_t(piece);
   }
 
   // d/dt of the barycentric N-body state.

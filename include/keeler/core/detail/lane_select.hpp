@@ -1,4 +1,5 @@
-// keeler/core/detail/lane_select.hpp — a select that stays a select.
+// keeler/core/detail/lane_select.hpp — a select that stays a select (and a
+// floor that vectorizes, at the end).
 //
 // In a loop meant to vectorize over particles, `c ? a : b` is a branch to
 // GCC's middle end: it sinks arithmetic that only one arm uses into that
@@ -15,6 +16,7 @@
 #include <keeler/core/config.hpp>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 
@@ -45,6 +47,17 @@ template <bool Masks = true, class T>
   } else {
     return c ? -a : a;
   }
+}
+
+/// std::floor(x), bitwise, in a form that vectorizes: GCC keeps std::floor
+/// scalar under -ftrapping-math (the default; the rounding instruction could
+/// raise "inexact"), but not std::nearbyint. The nearest integer, one less
+/// where that is above x (by lane_select): exact for every x, whatever the
+/// rounding mode (NaN and infinities pass through).
+template <class T>
+[[gnu::always_inline]] inline T lane_floor(T x) {
+  const T r = std::nearbyint(x);
+  return lane_select(r > x, r - T(1), r);
 }
 
 }  // namespace detail

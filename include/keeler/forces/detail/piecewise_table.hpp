@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -86,11 +87,11 @@ class piecewise_table {
   /// have constant trip counts, so the B Horner chains stay in registers and
   /// overlap.
   template <std::size_t B>
-  void positions(const std::size_t* piece, const T* u, T* x, T* y, T* z, T* inv_r3) const {
+  void positions(const std::int32_t* piece, const T* u, T* x, T* y, T* z, T* inv_r3) const {
     const T* c[B];
     four v[B];
     for (std::size_t l = 0; l < B; ++l) {
-      c[l] = &pos_[piece[l] * coefficients * 4];
+      c[l] = &pos_[std::size_t(piece[l]) * coefficients * 4];
       v[l] = Eigen::Map<const four>(c[l] + degree * 4);
     }
     for (std::size_t i = degree; i-- > 0;) {
