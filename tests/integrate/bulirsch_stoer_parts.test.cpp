@@ -142,7 +142,7 @@ TEST_CASE("the controller on a known error model", "[bulirsch_stoer_parts]") {
   s.k = 4;
   int accepted = -1;
   for (int j = 1; j <= 7 && s.d == bp::decision::pending; ++j) {
-    c.observe(s, j, err(j, H), H);
+    c.observe(s, j, err(j, H));
     if (s.d == bp::decision::accepted) accepted = j;
   }
   REQUIRE(accepted >= s.k - 1);
@@ -151,20 +151,21 @@ TEST_CASE("the controller on a known error model", "[bulirsch_stoer_parts]") {
   for (int j = s.k - 2; j <= accepted; ++j) {
     const double target = 0.65 * std::pow(0.94, 2 * j + 1);
     INFO("column " << j);
-    if (s.hnew[std::size_t(j)] > H / 50 && s.hnew[std::size_t(j)] < 4 * H)
-      CHECK(err(j, s.hnew[std::size_t(j)]) == Approx(target).epsilon(1e-12));
+    const double hj = c.proposed_step(s, j, H);
+    if (hj > H / 50 && hj < 4 * H) CHECK(err(j, hj) == Approx(target).epsilon(1e-12));
   }
   // The order chosen: the least work per unit time among the columns the
   // rule compares (ja - 1, ja, ja + 1 after stretching).
   const int ja = s.accepted_column;
-  const double w_down = s.wnew[std::size_t(ja - 1)], w_here = s.wnew[std::size_t(ja)];
-  const double next = c.next_step(s);
+  const double h_down = c.proposed_step(s, ja - 1, H), h_here = c.proposed_step(s, ja, H);
+  const double w_down = c.work_of(ja - 1) / h_down, w_here = c.work_of(ja) / h_here;
+  const double next = c.next_step(s, H);
   if (w_down < 0.8 * w_here) {
     CHECK(s.k == std::max(ja - 1, 3));
-    CHECK(next == s.hnew[std::size_t(ja - 1)]);
+    CHECK(next == h_down);
   } else if (w_here < 0.9 * w_down) {
     CHECK(s.k == ja + 1);
-    CHECK(next == Approx(s.hnew[std::size_t(ja)] * c.work_of(ja + 1) / c.work_of(ja)).epsilon(1e-15));
+    CHECK(next == Approx(h_here * c.work_of(ja + 1) / c.work_of(ja)).epsilon(1e-15));
   } else {
     CHECK(s.k == std::max(ja, 3));
   }
@@ -172,13 +173,13 @@ TEST_CASE("the controller on a known error model", "[bulirsch_stoer_parts]") {
   // smaller step proposed.
   bp::control<double> r;
   r.k = 4;
-  for (int j = 1; j <= 7 && r.d == bp::decision::pending; ++j) c.observe(r, j, err(j, 30.0), 30.0);
+  for (int j = 1; j <= 7 && r.d == bp::decision::pending; ++j) c.observe(r, j, err(j, 30.0));
   CHECK(r.d == bp::decision::rejected);
-  CHECK(c.retry_step(r) < 30.0);
+  CHECK(c.retry_step(r, 30.0) < 30.0);
   // A non-finite error: step cut tenfold.
   bp::control<double> nf;
   nf.k = 3;
   for (int j = 1; j <= 7 && nf.d == bp::decision::pending; ++j)
-    c.observe(nf, j, std::numeric_limits<double>::infinity(), 1.0);
-  CHECK(c.retry_step(nf) == 0.1);
+    c.observe(nf, j, std::numeric_limits<double>::infinity());
+  CHECK(c.retry_step(nf, 1.0) == 0.1);
 }

@@ -444,7 +444,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
         for (std::size_t l = 0; l < W; ++l) {
           lane_state& s = ls[l];
           if (s.ctl.d != bs_parts::decision::pending) continue;
-          C.observe(s.ctl, j, err[l], H[l]);
+          C.observe(s.ctl, j, err[l]);
           if (s.ctl.d == bs_parts::decision::pending) continue;
           --undecided;
           (s.ghost ? pending_ghost : pending) -= 1;
@@ -458,7 +458,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
         if (!s.live) continue;
         if (s.ctl.d == bs_parts::decision::rejected) {
           ++(s.ghost ? st.observation_steps : st.rejected);
-          H[l] = C.retry_step(s.ctl);
+          H[l] = C.retry_step(s.ctl, H[l]);
           if (std::abs(H[l]) < T(1e-14) * std::max(std::abs(t[l]), T(1)))
             throw numerical_failure("bulirsch_stoer: step size underflow for particle " +
                                     std::to_string(batch.id(s.index)) + " at t = " + detail::format_value(t[l]));
@@ -467,7 +467,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
         ++(s.ghost ? st.observation_steps : st.accepted);
         t[l] = s.clipped ? target(l) : t[l] + H[l];
         for (int q = 0; q < 6; ++q) bs_parts::compensated_add(y.c[q][l], yc.c[q][l], ynew.c[q][l]);
-        H[l] = C.next_step(s.ctl);
+        H[l] = C.next_step(s.ctl, H[l]);
         if (s.ghost) {
           if (s.clipped) {  // at the observed time: record, then back to the particle's own step
             record(l);

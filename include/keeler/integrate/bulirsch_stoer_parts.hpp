@@ -28,7 +28,9 @@
 //    work A_j per H_j; a step is accepted at column j >= k - 1 once
 //    err_j <= 1, rejected at column min(k + 1, last); the next column is the
 //    one of least work per unit time, and a step after an accepted column j
-//    that goes up an order is stretched by A_{j+1} / A_j.
+//    that goes up an order is stretched by A_{j+1} / A_j. The proposals are
+//    formed when the outcome needs them (the accepted column and the one
+//    below it; the retry's column), not at every column.
 #pragma once
 
 #include <keeler/core/config.hpp>
@@ -170,16 +172,19 @@ void error_norm(T eps_rel, T eps_abs, const T* __restrict y0, const T* __restric
 enum class decision : std::uint8_t { pending, accepted, rejected };
 
 /// One lane's controller state: its target column k, and each column's
-/// proposed step and work per unit time in the current step.
+/// error norm in the current step.
 template <class T>
 struct control {
   int k = 3;
-  int accepted_column = -1;
+  int accepted_column = -1, rejected_column = -1;
   decision d = decision::pending;
-  std::array<T, max_columns + 1> hnew{}, wnew{};
+  std::array<T, max_columns + 1> err{};
 };
 
 /// The step and order controller (see the header); last = max columns - 1.
+/// A column's step proposal (a pow) is computed only when the outcome needs
+/// it: two per accepted step (the accepted column and the one below), one
+/// per rejected step, instead of one for every column from k - 2 on.
 template <class T>
 struct step_controller {
   int last = 7;
@@ -187,37 +192,46 @@ struct step_controller {
   /// The first target column for a fresh lane.
   int first_column() const { return std::max(3, std::min(4, last)); }
 
-  /// Column j's error err for a step of H: its proposal (if the order
-  /// choice will look at it), then accept, reject or go on.
-  void observe(control<T>& c, int j, T err, T H) const {
-    if (j >= c.k - 2) {
-      T fac = (err > T(0) && std::isfinite(err)) ? T(0.94) * std::pow(T(0.65) / err, T(1) / T(2 * j + 1)) : T(4);
-      if (!std::isfinite(err)) fac = T(0.02);
-      fac = std::clamp(fac, T(0.02), T(4));
-      c.hnew[std::size_t(j)] = H * fac;
-      c.wnew[std::size_t(j)] = work_of(j) / std::abs(c.hnew[std::size_t(j)]);
-    }
+  /// Column j's error err: accept, reject or go on.
+  void observe(control<T>& c, int j, T err) const {
+    c.err[std::size_t(j)] = err;
     if (j >= c.k - 1 && err <= T(1)) {
       c.d = decision::accepted, c.accepted_column = j;
     } else if (j >= std::min(c.k + 1, last)) {
-      c.d = decision::rejected;
-      if (!std::isfinite(err)) c.hnew[std::size_t(std::min(c.k, j))] = H * T(0.1);
+      c.d = decision::rejected, c.rejected_column = j;
     }
   }
-  /// The step to retry with after a rejection.
-  T retry_step(const control<T>& c) const { return c.hnew[std::size_t(std::min(c.k, std::min(c.k + 1, last)))]; }
-  /// After an accepted step: the next step, and the next target column
+  /// Column j's proposal for the step after a step of H (HNW II.9, eq. 9.27):
+  /// H 0.94 (0.65 / err_j)^(1/(2j+1)) within [H/50, 4 H].
+  T proposed_step(const control<T>& c, int j, T H) const {
+    const T err = c.err[std::size_t(j)];
+    T fac = (err > T(0) && std::isfinite(err)) ? T(0.94) * std::pow(T(0.65) / err, T(1) / T(2 * j + 1)) : T(4);
+    if (!std::isfinite(err)) fac = T(0.02);
+    return H * std::clamp(fac, T(0.02), T(4));
+  }
+  /// Column j's work per unit time with its proposal h.
+  T work_per_time(int j, T h) const { return work_of(j) / std::abs(h); }
+  /// The step to retry with after a rejected step of H: the proposal of
+  /// column min(k, last), or H / 10 if the rejecting column's error was not
+  /// finite.
+  T retry_step(const control<T>& c, T H) const {
+    if (!std::isfinite(c.err[std::size_t(c.rejected_column)])) return H * T(0.1);
+    return proposed_step(c, std::min(c.k, last), H);
+  }
+  /// After an accepted step of H: the next step, and the next target column
   /// (never below 3: columns below 2, order 6, misjudge their error).
-  T next_step(control<T>& c) const {
+  T next_step(control<T>& c, T H) const {
     const int ja = c.accepted_column;
+    const T h_here = proposed_step(c, ja, H), w_here = work_per_time(ja, h_here);
+    const T h_down = ja >= 1 ? proposed_step(c, ja - 1, H) : h_here;
+    const T w_down = ja >= 1 ? work_per_time(ja - 1, h_down) : w_here;
     int knew = ja;
-    if (ja >= 2 && c.wnew[std::size_t(ja - 1)] < T(0.8) * c.wnew[std::size_t(ja)]) knew = ja - 1;
-    else if (ja + 1 <= last && ja >= 1 && c.wnew[std::size_t(ja)] < T(0.9) * c.wnew[std::size_t(ja - 1)])
+    if (ja >= 2 && w_down < T(0.8) * w_here) knew = ja - 1;
+    else if (ja + 1 <= last && ja >= 1 && w_here < T(0.9) * w_down)
       knew = ja + 1;
-    const T H = knew > ja ? c.hnew[std::size_t(ja)] * work_of(ja + 1) / work_of(ja)
-                          : c.hnew[std::size_t(std::min(knew, ja))];
+    const T next = knew > ja ? h_here * work_of(ja + 1) / work_of(ja) : knew < ja ? h_down : h_here;
     c.k = std::max(knew, 3);
-    return H;
+    return next;
   }
 
   T work_of(int j) const { return seq.work[std::size_t(j)]; }
