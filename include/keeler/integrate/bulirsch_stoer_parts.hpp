@@ -201,7 +201,7 @@ struct step_controller {
       c.d = decision::rejected, c.rejected_column = j;
     }
   }
-  /// Column j's proposal for the step after a step of H (HNW II.9, eq. 9.27):
+  /// Column j's proposal for the step after a step of H (HNW II.9):
   /// H 0.94 (0.65 / err_j)^(1/(2j+1)) within [H/50, 4 H].
   T proposed_step(const control<T>& c, int j, T H) const {
     const T err = c.err[std::size_t(j)];
