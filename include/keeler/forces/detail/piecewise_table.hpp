@@ -98,7 +98,19 @@ class piecewise_table {
 #pragma GCC unroll 16
       for (std::size_t l = 0; l < B; ++l) v[l] = v[l] * u[l] + Eigen::Map<const four>(c[l] + i * 4);
     }
-    for (std::size_t l = 0; l < B; ++l) x[l] = v[l][0], y[l] = v[l][1], z[l] = v[l][2], inv_r3[l] = v[l][3];
+    // Out as structure of arrays: four lanes at a time by a 4x4 transpose
+    // (Eigen's in-place one, register shuffles), the rest one by one.
+    std::size_t l = 0;
+    for (; l + 4 <= B; l += 4) {
+      Eigen::Matrix<T, 4, 4> m;
+      for (std::size_t k = 0; k < 4; ++k) m.col(Eigen::Index(k)) = v[l + k].matrix();
+      m.transposeInPlace();
+      Eigen::Map<Eigen::Matrix<T, 4, 1>>(x + l) = m.col(0);
+      Eigen::Map<Eigen::Matrix<T, 4, 1>>(y + l) = m.col(1);
+      Eigen::Map<Eigen::Matrix<T, 4, 1>>(z + l) = m.col(2);
+      Eigen::Map<Eigen::Matrix<T, 4, 1>>(inv_r3 + l) = m.col(3);
+    }
+    for (; l < B; ++l) x[l] = v[l][0], y[l] = v[l][1], z[l] = v[l][2], inv_r3[l] = v[l][3];
   }
 
   /// The largest relative difference of piece `piece` from exact values
