@@ -5,6 +5,8 @@
 //
 // BM_bulirsch_stoer_orbit/k:      keeler's integrator at eps = 10^-k (k = 8 is
 //   the setting; 10 and 12 for comparisons at equal final error).
+// BM_bulirsch_stoer_orbit_1000/k: the same with 1000 grains (ANCHORS.md's
+//   REBOUND BS figure for many particles is for 1000 in one system).
 // BM_bulirsch_stoer_threads/n:    eps = 1e-12 on n threads.
 // BM_bulirsch_stoer_orbit_two_planets/k: the same grains with a second
 //   planet (0.5 M_J at 70 au, e = 0.05) and both planets moving under their
@@ -41,7 +43,7 @@
 namespace {
 using keeler_test::anchors;
 constexpr double beta = 0.1, t_end = 1e4;
-constexpr std::size_t n_particles = 64;
+constexpr std::size_t n_particles = 64, n_many = 1000;
 
 keeler::fixed_orbit_planets<> system_() {
   return keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
@@ -56,8 +58,8 @@ template <class System>
 using bs_of = keeler::bulirsch_stoer<System, keeler::radiation_force<>>;
 using bs_t = bs_of<keeler::fixed_orbit_planets<>>;
 
-keeler::particle_batch<> start() {
-  const auto p = anchors::particles(n_particles, 11);
+keeler::particle_batch<> start(std::size_t n = n_particles) {
+  const auto p = anchors::particles(n, 11);
   keeler::particle_batch<> b;
   for (std::size_t i = 0; i < p.size(); ++i) b.push_back(p.id(i), p.state(i), beta);
   return b;
@@ -72,14 +74,16 @@ double orbits_per_particle(const keeler::particle_batch<>& b) {
   return orbits / double(b.size());
 }
 
-// The reference run at eps = 1e-14, one per planetary system (by its masses).
+// The reference run at eps = 1e-14, one per planetary system (by its masses)
+// and number of grains.
 template <class System>
-const keeler::particle_batch<>& reference(const System& sys) {
+const keeler::particle_batch<>& reference(const System& sys, std::size_t n) {
   static std::map<std::vector<double>, keeler::particle_batch<>> refs;
-  const auto key = keeler::detail::system_masses(sys);
+  auto key = keeler::detail::system_masses(sys);
+  key.push_back(double(n));
   if (!refs.count(key)) {
     bs_of<System> bs(sys, {.eps_rel = 1e-14});
-    auto b = start();
+    auto b = start(n);
     bs.integrate(b, 0, t_end);
     refs[key] = b;
   }
@@ -88,7 +92,7 @@ const keeler::particle_batch<>& reference(const System& sys) {
 
 template <class System>
 double final_error(const System& sys, const keeler::particle_batch<>& b) {
-  const auto& ref = reference(sys);
+  const auto& ref = reference(sys, b.size());
   double worst = 0;
   for (std::size_t i = 0; i < b.size(); ++i)
     worst = std::max(worst, (b.position(i) - ref.position(i)).norm() / ref.position(i).norm());
@@ -96,8 +100,9 @@ double final_error(const System& sys, const keeler::particle_batch<>& b) {
 }
 
 template <class System>
-void run_keeler(benchmark::State& st, const System& sys, double eps, unsigned threads) {
-  const auto b0 = start();
+void run_keeler(benchmark::State& st, const System& sys, double eps, unsigned threads,
+                std::size_t n = n_particles) {
+  const auto b0 = start(n);
   keeler::particle_batch<> b;
   keeler::bulirsch_stoer_stats stats;
   const double ns = keeler_bench::timed_loop(st, [&] {
@@ -105,7 +110,7 @@ void run_keeler(benchmark::State& st, const System& sys, double eps, unsigned th
     b = b0;
     stats = bs.integrate(b, 0, t_end);
   });
-  const double orbits = orbits_per_particle(b0) * double(n_particles);
+  const double orbits = orbits_per_particle(b0) * double(n);
   st.counters["us_per_particle_orbit"] = ns * 1e-3 / double(st.iterations()) / orbits;
   st.counters["rhs_per_orbit"] = double(stats.rhs) / orbits;
   st.counters["final_rel_error"] = final_error(sys, b);
@@ -116,6 +121,11 @@ void BM_bulirsch_stoer_orbit(benchmark::State& st) {
   run_keeler(st, system_(), std::pow(10.0, -double(st.range(0))), 1);  // Arg 8: the eps = 1e-8
 }
 BENCHMARK(BM_bulirsch_stoer_orbit)->Arg(8)->Arg(10)->Arg(12)->Unit(benchmark::kMillisecond);
+
+void BM_bulirsch_stoer_orbit_1000(benchmark::State& st) {
+  run_keeler(st, system_(), std::pow(10.0, -double(st.range(0))), 1, n_many);
+}
+BENCHMARK(BM_bulirsch_stoer_orbit_1000)->Arg(8)->Arg(10)->Arg(12)->Unit(benchmark::kMillisecond);
 
 const keeler::planet_ephemeris<>& two_planet_table() {
   static const keeler::planet_ephemeris<> table(two_planets(), 0.0, t_end);
