@@ -215,17 +215,19 @@ TEST_CASE("radiation in the Wisdom-Holman map against Bulirsch-Stoer", "[bulirsc
 }
 
 TEST_CASE("Bulirsch-Stoer lanes: a particle's result does not depend on its companions", "[bulirsch_stoer]") {
-  // Particles run eight to a vector (bulirsch_stoer::lanes), each with its
-  // own step; a particle integrated alone, or as one of 17 (two full groups
-  // and a ragged one, lanes refilled as particles finish at different
-  // times), must come out bitwise the same.
+  // Particles run side by side (bulirsch_stoer::lanes to a thread), each
+  // with its own step; a particle integrated alone, or as one of
+  // 2 lanes + 1 (two full groups' worth and one more, lanes refilled as
+  // particles finish at different times), must come out bitwise the same.
   // Also the work: each particle's own steps are counted, not its lane's,
-  // so the right-hand sides of all 17 together are the sum of theirs alone.
-  const auto all = with_beta(anchors::particles(17, 21), 0.2);
+  // so the right-hand sides of all of them together are the sum of theirs
+  // alone.
+  const std::size_t n = 2 * bs_rad::lanes + 1;
+  const auto all = with_beta(anchors::particles(n, 21), 0.2);
   bs_rad bs(anchors_system());
   auto together = all;
   const auto st = bs.integrate(together, 0, 3000);
-  WARN("17 grains: " << st.rhs << " right-hand sides in " << st.lane_evaluations << " lane evaluations ("
+  WARN(n << " grains: " << st.rhs << " right-hand sides in " << st.lane_evaluations << " lane evaluations ("
        << 100.0 * double(st.rhs) / double(st.lane_evaluations) << "% of lanes busy)");
   std::uint64_t rhs_alone = 0, accepted_alone = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {

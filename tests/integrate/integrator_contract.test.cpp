@@ -21,7 +21,7 @@ namespace {
 // velocity of a gas disk in the x-y plane around the star,
 //   a = -(v - v_gas) / t_stop,  v_gas = sqrt(G M_star / R) phi_hat + v_star,
 // R the cylindrical distance from the star. It reads only the star, so it
-// is star_only (Bulirsch-Stoer evaluates it for its eight lanes at once).
+// is star_only (Bulirsch-Stoer evaluates it for all its lanes at once).
 struct gas_drag {
   static constexpr bool velocity_dependent = true;
   static constexpr bool star_only = true;

@@ -29,6 +29,18 @@
 #define KEELER_IVDEP
 #endif
 
+/// Inlines every call in the function's body, recursively (GCC's and
+/// Clang's flatten): for the hot functions whose callees must be inlined for
+/// their lane loops to get compile-time trip counts (Bulirsch-Stoer's
+/// right-hand side: whether GCC inlined the force policy there depended on
+/// what else the translation unit held, and the same code ran 19% slower
+/// in a larger one; docs/bulirsch_stoer.md).
+#if defined(__GNUC__) || defined(__clang__)
+#define KEELER_FLATTEN [[gnu::flatten]]
+#else
+#define KEELER_FLATTEN
+#endif
+
 KEELER_NAMESPACE_BEGIN
 /// Library version as {major, minor, patch}.
 struct version_info {

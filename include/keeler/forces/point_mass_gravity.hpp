@@ -8,7 +8,7 @@
 //       - c                                                                   a constant
 // One kernel (add_point_mass, add_central: the arithmetic for one
 // particle), inlined into two loops: a pass over many particles that share
-// the bodies' positions, and eight lanes each with its own planet position.
+// the bodies' positions, and a group of lanes each with its own planet position.
 // It serves three frames:
 //  - the Wisdom-Holman map's barycentric frame (its own N-body planets; test
 //    particles are the outermost Jacobi bodies, Wisdom & Holman 1991): every

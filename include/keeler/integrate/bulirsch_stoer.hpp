@@ -1,6 +1,6 @@
 // keeler/integrate/bulirsch_stoer.hpp — adaptive Gragg-Bulirsch-Stoer for
 // test particles under velocity-dependent forces, each particle with its own
-// step and order, eight particles per vector.
+// step and order, sixteen particles side by side.
 //
 // References: Bulirsch & Stoer (1966); Deuflhard (1983, 1985); Hairer,
 // Norsett & Wanner (1993), Solving ODEs I, sec. II.9 (ODEX). swift_bs is what
@@ -14,7 +14,7 @@
 // each test particle is its own ODE in the heliocentric frame,
 //   r'' = -G M_star r / r^3 + sum_j G m_j [(r_j - r)/|r_j - r|^3 - r_j / r_j^3] + a_policy(r, v),
 // with its own time, step and order. To use the vector units, a thread runs
-// `lanes` (8) particles side by side: every arithmetic operation of a step
+// `lanes` (16) particles side by side: every arithmetic operation of a step
 // (the substeps, the right-hand side with the planets' positions at each
 // lane's own time, the tableau, the error norm) is one loop over the lanes,
 // which the compiler turns into vector instructions; only the controller's
@@ -106,9 +106,15 @@ class bulirsch_stoer {
   using options_type = bulirsch_stoer_options<scalar_type>;
   using stats_type = bulirsch_stoer_stats;
 
-  /// Particles run side by side in one vector loop (8 doubles: one AVX-512
-  /// register, two AVX2 registers).
-  static constexpr std::size_t lanes = 8;
+  /// Particles run side by side in one vector loop: 16 doubles, two AVX-512
+  /// registers or four AVX2 registers per variable, so that each operation
+  /// has two (four) independent dependency chains to overlap. With 8 lanes
+  /// (one AVX-512 register) a right-hand side was one chain of latencies
+  /// and AVX-512 ran no faster than AVX2; 16 lanes were 1.2x (AVX-512) and
+  /// 1.1x (AVX2) faster than 8, 32 and 64 lanes slower than 16
+  /// (docs/bulirsch_stoer.md, "Lanes"). A particle's result does not depend
+  /// on the lane count.
+  static constexpr std::size_t lanes = 16;
 
  private:
   using T = scalar_type;
@@ -233,7 +239,9 @@ class bulirsch_stoer {
   }
 
   // d = (v, a) for the lanes' states y at the lanes' times t, betas beta.
-  void rhs(const ephemeris_type& eph, const T* t, const T* beta, const lane6& y, lane6& d, workspace& ws) const {
+  // Flattened: the table lookup, the gravity kernels and the force policy
+  // all inlined, their loops over exactly W lanes.
+  KEELER_FLATTEN void rhs(const ephemeris_type& eph, const T* t, const T* beta, const lane6& y, lane6& d, workspace& ws) const {
     for (int q = 0; q < 3; ++q)
       for (std::size_t l = 0; l < W; ++l) d.c[q][l] = y.c[q + 3][l];
     // The star, then each planet at each lane's own time (the point-mass

@@ -18,7 +18,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
@@ -99,18 +101,38 @@ class piecewise_table {
       for (std::size_t l = 0; l < B; ++l) v[l] = v[l] * u[l] + Eigen::Map<const four>(c[l] + i * 4);
     }
     // Out as structure of arrays: four lanes at a time by a 4x4 transpose
-    // (Eigen's in-place one, register shuffles), the rest one by one.
+    // in registers, the rest one by one.
     std::size_t l = 0;
-    for (; l + 4 <= B; l += 4) {
-      Eigen::Matrix<T, 4, 4> m;
-      for (std::size_t k = 0; k < 4; ++k) m.col(Eigen::Index(k)) = v[l + k].matrix();
-      m.transposeInPlace();
-      Eigen::Map<Eigen::Matrix<T, 4, 1>>(x + l) = m.col(0);
-      Eigen::Map<Eigen::Matrix<T, 4, 1>>(y + l) = m.col(1);
-      Eigen::Map<Eigen::Matrix<T, 4, 1>>(z + l) = m.col(2);
-      Eigen::Map<Eigen::Matrix<T, 4, 1>>(inv_r3 + l) = m.col(3);
-    }
+    for (; l + 4 <= B; l += 4) store_transposed(&v[l], x + l, y + l, z + l, inv_r3 + l);
     for (; l < B; ++l) x[l] = v[l][0], y[l] = v[l][1], z[l] = v[l][2], inv_r3[l] = v[l][3];
+  }
+
+  /// Writes the 4x4 block v[0..3] (a lane's x, y, z, 1/r^3 each) transposed:
+  /// a[k] = v[k][0], b[k] = v[k][1], ... For double, eight register shuffles
+  /// (GCC >= 12 and Clang: __builtin_shufflevector on 4-double vectors).
+  /// Not Eigen's transposeInPlace: for a fixed 4x4 matrix it swaps elements
+  /// one by one through memory, and the vector loads right after those
+  /// scalar stores stall on store forwarding: that was 35% of
+  /// Bulirsch-Stoer's time on an AVX-512 Zen 5 (docs/bulirsch_stoer.md).
+  static void store_transposed(const four* v, T* a, T* b, T* c, T* d) {
+#if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
+    if constexpr (std::is_same_v<T, double>) {
+      typedef double v4d __attribute__((vector_size(32)));
+      v4d r0, r1, r2, r3;
+      std::memcpy(&r0, v[0].data(), sizeof r0), std::memcpy(&r1, v[1].data(), sizeof r1);
+      std::memcpy(&r2, v[2].data(), sizeof r2), std::memcpy(&r3, v[3].data(), sizeof r3);
+      const v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6);  // x0 x1 z0 z1
+      const v4d t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);  // y0 y1 w0 w1
+      const v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6);  // x2 x3 z2 z3
+      const v4d t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);  // y2 y3 w2 w3
+      const v4d xs = __builtin_shufflevector(t0, t2, 0, 1, 4, 5), zs = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+      const v4d ys = __builtin_shufflevector(t1, t3, 0, 1, 4, 5), ws = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+      std::memcpy(a, &xs, sizeof xs), std::memcpy(b, &ys, sizeof ys);
+      std::memcpy(c, &zs, sizeof zs), std::memcpy(d, &ws, sizeof ws);
+      return;
+    }
+#endif
+    for (std::size_t k = 0; k < 4; ++k) a[k] = v[k][0], b[k] = v[k][1], c[k] = v[k][2], d[k] = v[k][3];
   }
 
   /// The largest relative difference of piece `piece` from exact values
