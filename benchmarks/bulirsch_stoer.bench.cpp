@@ -24,8 +24,11 @@
 // other lanes of their group to decide their step, or idle at the end),
 // us_per_particle_orbit (wall time per particle per orbit of a
 // 140 au particle, 1092 yr as in ANCHORS.md... here the orbit of each
-// particle about G M (1 - beta)), rhs_per_orbit, final_rel_error (position
-// error at 10^4 yr against a keeler run at eps = 1e-14, relative to r).
+// particle about G M (1 - beta)), rhs_per_orbit, final_rel_error (the
+// largest position error at 10^4 yr against a keeler run at eps = 1e-14,
+// relative to r), median_rel_error (keeler: the median particle's; among
+// 1000 grains a few pass close to the planet, and their chaos sets the
+// largest error).
 #include <keeler/keeler.hpp>
 
 #include "bench_util.hpp"
@@ -34,6 +37,7 @@
 #include <benchmark/benchmark.h>
 #include <boost/numeric/odeint.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -90,13 +94,18 @@ const keeler::particle_batch<>& reference(const System& sys, std::size_t n) {
   return refs.at(key);
 }
 
+// The particles' relative position errors against the reference, sorted.
+template <class System>
+std::vector<double> final_errors(const System& sys, const keeler::particle_batch<>& b) {
+  const auto& ref = reference(sys, b.size());
+  std::vector<double> e(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) e[i] = (b.position(i) - ref.position(i)).norm() / ref.position(i).norm();
+  std::sort(e.begin(), e.end());
+  return e;
+}
 template <class System>
 double final_error(const System& sys, const keeler::particle_batch<>& b) {
-  const auto& ref = reference(sys, b.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < b.size(); ++i)
-    worst = std::max(worst, (b.position(i) - ref.position(i)).norm() / ref.position(i).norm());
-  return worst;
+  return final_errors(sys, b).back();
 }
 
 template <class System>
@@ -113,7 +122,9 @@ void run_keeler(benchmark::State& st, const System& sys, double eps, unsigned th
   const double orbits = orbits_per_particle(b0) * double(n);
   st.counters["us_per_particle_orbit"] = ns * 1e-3 / double(st.iterations()) / orbits;
   st.counters["rhs_per_orbit"] = double(stats.rhs) / orbits;
-  st.counters["final_rel_error"] = final_error(sys, b);
+  const auto errors = final_errors(sys, b);
+  st.counters["final_rel_error"] = errors.back();  // the worst particle's
+  st.counters["median_rel_error"] = errors[errors.size() / 2];
   st.counters["lanes_busy"] = double(stats.rhs) / double(stats.lane_evaluations);
 }
 
