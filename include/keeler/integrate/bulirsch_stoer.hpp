@@ -111,9 +111,9 @@ class bulirsch_stoer {
   /// has two (four) independent dependency chains to overlap. With 8 lanes
   /// (one AVX-512 register) a right-hand side was one chain of latencies
   /// and AVX-512 ran no faster than AVX2; 16 lanes were 1.2x (AVX-512) and
-  /// 1.1x (AVX2) faster than 8, 32 and 64 lanes slower than 16
-  /// (docs/bulirsch_stoer.md, "Lanes"). A particle's result does not depend
-  /// on the lane count.
+  /// 1.1x (AVX2) faster than 8, 32 and 64 lanes slower than 16 (on a Zen 5;
+  /// docs/bulirsch_stoer.md, "Sixteen lanes"). A particle's result does not
+  /// depend on the lane count.
   static constexpr std::size_t lanes = 16;
 
  private:
@@ -241,7 +241,8 @@ class bulirsch_stoer {
   // d = (v, a) for the lanes' states y at the lanes' times t, betas beta.
   // Flattened: the table lookup, the gravity kernels and the force policy
   // all inlined, their loops over exactly W lanes.
-  KEELER_FLATTEN void rhs(const ephemeris_type& eph, const T* t, const T* beta, const lane6& y, lane6& d, workspace& ws) const {
+  KEELER_FLATTEN void rhs(const ephemeris_type& eph, const T* t, const T* beta, const lane6& y, lane6& d,
+                          workspace& ws) const {
     for (int q = 0; q < 3; ++q)
       for (std::size_t l = 0; l < W; ++l) d.c[q][l] = y.c[q + 3][l];
     // The star, then each planet at each lane's own time (the point-mass

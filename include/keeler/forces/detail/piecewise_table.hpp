@@ -112,8 +112,8 @@ class piecewise_table {
   /// (GCC >= 12 and Clang: __builtin_shufflevector on 4-double vectors).
   /// Not Eigen's transposeInPlace: for a fixed 4x4 matrix it swaps elements
   /// one by one through memory, and the vector loads right after those
-  /// scalar stores stall on store forwarding: that was 35% of
-  /// Bulirsch-Stoer's time on an AVX-512 Zen 5 (docs/bulirsch_stoer.md).
+  /// scalar stores stall on store forwarding: 35% of the samples in a
+  /// profile of Bulirsch-Stoer on an AVX-512 Zen 5 (docs/bulirsch_stoer.md).
   static void store_transposed(const four* v, T* a, T* b, T* c, T* d) {
 #if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
     if constexpr (std::is_same_v<T, double>) {
