@@ -437,8 +437,8 @@ TEST_CASE("batched drift with one GM per particle, and in any order", "[kepler_d
 
 TEST_CASE("splitting a batch anywhere changes no bit", "[kepler_drift][batch]") {
   // Threads will drift sub-ranges of one batch; each particle's result must
-  // not depend on the range it was drifted in (vector lane, alignment, or the
-  // padded last block).
+  // not depend on the range it was drifted in (vector lane, alignment, a
+  // 256-lane block or a 32-lane tail block, or the padded last one).
   auto start = anchors_batch(1000, 33);
   // Lanes that need the rescue pass (moderate e, long step) and the
   // universal solver (e = 0.8), spread through the batch.
@@ -450,7 +450,7 @@ TEST_CASE("splitting a batch anywhere changes no bit", "[kepler_drift][batch]") 
   const auto rep = keeler::kepler_drift(whole, 41.07 * 8, gm_star);
   REQUIRE(rep.ok());
   CHECK(rep.universal > 0);
-  for (std::size_t cut : {1u, 3u, 8u, 255u, 256u, 257u, 613u, 999u}) {
+  for (std::size_t cut : {1u, 3u, 8u, 31u, 32u, 33u, 255u, 256u, 257u, 288u, 613u, 999u}) {
     auto split = start;
     REQUIRE(keeler::kepler_drift(split, 0, cut, 41.07 * 8, gm_star).ok());
     REQUIRE(keeler::kepler_drift(split, cut, split.size(), 41.07 * 8, gm_star).ok());

@@ -207,7 +207,7 @@ TEST_CASE("circular restricted three-body problem: Jacobi constant", "[wisdom_ho
   CHECK(worst < 1e-6);
 }
 
-TEST_CASE("thread count and particle order change nothing", "[wisdom_holman]") {
+TEST_CASE("thread count, chunk size and particle order change nothing", "[wisdom_holman]") {
   auto start = anchors::particles(3000, 3);
   // Add particles that will be removed: one near the planet, one escaping.
   const auto pl = anchors::planet();
@@ -215,37 +215,43 @@ TEST_CASE("thread count and particle order change nothing", "[wisdom_holman]") {
   start.push_back(9002, vec3<>(990, 0, 0), vec3<>(2.0, 0.1, 0));
   particle_batch<> reversed;
   for (std::size_t i = start.size(); i-- > 0;) reversed.push_back(start.id(i), start.state(i));
-  auto run = [&](particle_batch<> p, unsigned threads) {
+  // chunk: particles per piece of the threads' work. 3002 particles in one
+  // chunk, in 82 of 37 (threads taking the next free one; each chunk's
+  // drift ends in a padded tail block) and in 3002 of one.
+  auto run = [&](particle_batch<> p, unsigned threads, std::size_t chunk) {
     keeler::wisdom_holman wh(planets(anchors::gm_star(), {{anchors::gm_planet(), pl}}),
-                             {.dt = anchors::dt(), .threads = threads, .segment_steps = 100}, keeler::no_force{},
-                             keeler::hill_or_distance(1000.0));
+                             {.dt = anchors::dt(), .threads = threads, .segment_steps = 100, .chunk_particles = chunk},
+                             keeler::no_force{}, keeler::hill_or_distance(1000.0));
     wh.integrate(p, 0, 300 * anchors::dt());
     return std::pair{p, wh.removals()};
   };
-  const auto [p1, r1] = run(start, 1);
-  const auto [p2, r2] = run(start, 2);
-  const auto [p3, r3] = run(reversed, 3);
+  const auto [p1, r1] = run(start, 1, 4096);
+  std::vector<std::pair<particle_batch<>, std::vector<keeler::removal_record<>>>> others;
+  others.push_back(run(start, 2, 1024));
+  others.push_back(run(reversed, 3, 1024));
+  others.push_back(run(start, 2, 37));
+  others.push_back(run(reversed, 1, 1));
   REQUIRE(r1.size() >= 2);
   REQUIRE(p1.size() + r1.size() == start.size());
-  const auto m1 = by_id(p1), m2 = by_id(p2), m3 = by_id(p3);
-  REQUIRE(m1.size() == m2.size());
-  REQUIRE(m1.size() == m3.size());
-  std::size_t differ = 0;
-  for (const auto& [id, s] : m1) {
-    differ += m2.at(id).r != s.r || m2.at(id).v != s.v;
-    differ += m3.at(id).r != s.r || m3.at(id).v != s.v;
+  const auto m1 = by_id(p1);
+  for (const auto& [p, r] : others) {
+    const auto m = by_id(p);
+    REQUIRE(m1.size() == m.size());
+    std::size_t differ = 0;
+    for (const auto& [id, s] : m1) differ += m.at(id).r != s.r || m.at(id).v != s.v;
+    CHECK(differ == 0);
+    REQUIRE(r1.size() == r.size());
+    for (std::size_t k = 0; k < r1.size(); ++k) {
+      CHECK(r1[k].id == r[k].id);
+      CHECK(r1[k].t == r[k].t);
+      CHECK(r1[k].heliocentric.r == r[k].heliocentric.r);
+      CHECK(r1[k].heliocentric.v == r[k].heliocentric.v);
+    }
   }
-  CHECK(differ == 0);
   // Survivors keep the input order.
   for (std::size_t i = 1; i < p1.size(); ++i) CHECK(p1.id(i - 1) < p1.id(i));
-  REQUIRE(r1.size() == r2.size());
-  REQUIRE(r1.size() == r3.size());
-  for (std::size_t k = 0; k < r1.size(); ++k) {
-    CHECK(r1[k].id == r2[k].id);
-    CHECK(r1[k].id == r3[k].id);
-    CHECK(r1[k].t == r3[k].t);
-    CHECK(r1[k].heliocentric.r == r3[k].heliocentric.r);
-  }
+  const auto& p4 = others[2].first;
+  for (std::size_t i = 1; i < p4.size(); ++i) CHECK(p4.id(i - 1) < p4.id(i));
 }
 
 TEST_CASE("removal inside the Hill sphere and beyond r_max, with cause and time", "[wisdom_holman]") {
@@ -374,6 +380,8 @@ TEST_CASE("invalid Wisdom-Holman input throws naming the value", "[wisdom_holman
   const auto sys = planets(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
   CHECK_THROWS_WITH(wh_plain(sys, {.dt = 0.0}), Catch::Contains("options.dt = 0 must be > 0"));
   CHECK_THROWS_WITH(wh_plain(sys, {.dt = 1.0, .threads = 0}), "wisdom_holman: options.threads = 0 must be >= 1");
+  CHECK_THROWS_WITH(wh_plain(sys, {.dt = 1.0, .chunk_particles = 0}),
+                    "wisdom_holman: options.chunk_particles = 0 must be >= 1");
   CHECK_THROWS_WITH(planets(-1.0, {}), "nbody_planets: gm_star = -1 must be > 0");
   CHECK_THROWS_WITH(planets(1.0, {{-0.1, anchors::planet()}}), "nbody_planets: planet 1 gm = -0.10000000000000001 must be >= 0");
   CHECK_THROWS_WITH(keeler::hill_or_distance(-5.0), "beyond_distance_rule: r_max = -5 must be > 0");

@@ -466,14 +466,21 @@ struct batch_drift_result {
 
 namespace detail {
 
-/// Lanes per block of the batched drift. Every particle, including those of
-/// a last, partial block, is computed in an aligned local block of exactly
-/// this many lanes (the partial block padded with copies of a real
-/// particle), so the compiler emits one full-width vector loop with no scalar
-/// remainder and a particle's result never depends on where it sits in the
-/// batch: reordering particles or splitting the batch across threads gives
-/// bitwise the same states.
+/// Lanes per block of the batched drift. Every particle is computed in a
+/// block of exactly this many lanes, or, in the batch's last, partial block,
+/// in blocks of exactly drift_tail_lanes (the last of them an aligned local
+/// copy padded with copies of a real particle), so the compiler emits
+/// full-width vector loops with no scalar remainder, both of the same kernel,
+/// and a particle's result never depends on where it sits in the batch:
+/// reordering particles or splitting the batch across threads gives bitwise
+/// the same states.
 inline constexpr std::size_t drift_block_lanes = 256;
+/// Lanes per block of a batch's last, partial block: whole blocks of this
+/// many lanes run in place and only the last is padded, so a short tail
+/// costs at most this many lanes less one in padding, not a 256-lane block
+/// (32: one iteration of the vectorized loop with AVX-512, two with AVX2).
+/// The same kernel, so a lane's result is the same in either block size.
+inline constexpr std::size_t drift_tail_lanes = 32;
 /// Lanes per block of the rescue pass (three Halley steps): small, so that a
 /// few slow lanes do not cost a whole 256-lane block; every rescued lane goes
 /// through this same 16-lane loop, keeping results independent of order.
@@ -597,23 +604,33 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
       drift_lanes<elliptic_fast_iterations, drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b,
                                                                [&](std::size_t k) { return gm_of(b + k); }, dt, ok,
                                                                cube ? inv_r3 + b : nullptr);
-    } else {  // the last, partial block: through a padded local copy
-      drift_block<T> blk;
-      for (std::size_t k = 0; k < drift_block_lanes; ++k) {
-        const std::size_t i = b + (k < m ? k : 0);  // pad with a real particle
-        blk.x[k] = px[i], blk.y[k] = py[i], blk.z[k] = pz[i];
-        blk.vx[k] = pvx[i], blk.vy[k] = pvy[i], blk.vz[k] = pvz[i];
-        blk.gm[k] = gm_of(i);
+    } else {  // the last, partial block: tail blocks in place, the last through a padded local copy
+      std::size_t d = 0;
+      for (; d + drift_tail_lanes <= m; d += drift_tail_lanes) {
+        const std::size_t c = b + d;
+        drift_lanes<elliptic_fast_iterations, drift_tail_lanes>(px + c, py + c, pz + c, pvx + c, pvy + c, pvz + c,
+                                                                [&](std::size_t k) { return gm_of(c + k); }, dt,
+                                                                ok + d, cube ? inv_r3 + c : nullptr);
       }
-      const T* g = blk.gm;
-      alignas(64) T blk_q[drift_block_lanes];
-      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
-                                                               [g](std::size_t k) { return g[k]; }, dt, ok,
-                                                               cube ? blk_q : nullptr);
-      for (std::size_t k = 0; k < m; ++k) {
-        px[b + k] = blk.x[k], py[b + k] = blk.y[k], pz[b + k] = blk.z[k];
-        pvx[b + k] = blk.vx[k], pvy[b + k] = blk.vy[k], pvz[b + k] = blk.vz[k];
-        if (cube) inv_r3[b + k] = blk_q[k];
+      if (d < m) {
+        const std::size_t c = b + d, mt = m - d;
+        drift_block<T, drift_tail_lanes> blk;
+        for (std::size_t k = 0; k < drift_tail_lanes; ++k) {
+          const std::size_t i = c + (k < mt ? k : 0);  // pad with a real particle
+          blk.x[k] = px[i], blk.y[k] = py[i], blk.z[k] = pz[i];
+          blk.vx[k] = pvx[i], blk.vy[k] = pvy[i], blk.vz[k] = pvz[i];
+          blk.gm[k] = gm_of(i);
+        }
+        const T* g = blk.gm;
+        alignas(64) T blk_q[drift_tail_lanes];
+        drift_lanes<elliptic_fast_iterations, drift_tail_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
+                                                                [g](std::size_t k) { return g[k]; }, dt, ok + d,
+                                                                cube ? blk_q : nullptr);
+        for (std::size_t k = 0; k < mt; ++k) {
+          px[c + k] = blk.x[k], py[c + k] = blk.y[k], pz[c + k] = blk.z[k];
+          pvx[c + k] = blk.vx[k], pvy[c + k] = blk.vy[k], pvz[c + k] = blk.vz[k];
+          if (cube) inv_r3[c + k] = blk_q[k];
+        }
       }
     }
     for (std::size_t k = 0; k < m; ++k) {

@@ -40,10 +40,14 @@
 // Work and threads. The planets do not feel the test particles, so their
 // evolution is computed first for a segment of steps, storing the massive
 // bodies at each step end; then the test particles are split into
-// contiguous chunks, one per thread, and each chunk runs the whole segment
-// on its own. A particle's result does not depend on the chunk it is in, so
-// results are bitwise the same for any thread count; removed particles are
-// compacted out in order, so survivors keep the input order.
+// contiguous chunks of at most options.chunk_particles, a multiple of the
+// thread count of them, and each chunk runs the whole segment on its own,
+// on whichever thread is free next: a slower core, or a chunk that lost
+// particles, holds up no thread (docs/wisdom_holman.md, "Threads and
+// determinism"). A particle's result does not depend on the chunk it is
+// in, so results are bitwise the same for any thread count and chunk size;
+// removed particles are compacted out in order, so survivors keep the
+// input order.
 //
 // Observers see the particles synchronized at the requested times: at a
 // step end the state is the drifted one plus the half kick; a time between
@@ -87,7 +91,19 @@ struct wisdom_holman_options {
   T dt = T(0);                       ///< the step (yr), > 0; the direction is that of t1 - t0
   unsigned threads = 1;              ///< threads for the test particles (>= 1)
   std::size_t segment_steps = 1024;  ///< steps the planets run ahead of the particles
+  std::size_t chunk_particles = 1024;  ///< particles per piece of the threads' work (>= 1; see "Work and threads")
 };
+
+namespace detail {
+/// The chunks n particles are split into: a multiple of the thread count
+/// (equal cores then finish together), of at most per_chunk particles each
+/// where n allows, none empty.
+inline std::size_t wh_chunk_count(std::size_t n, std::size_t threads, std::size_t per_chunk) {
+  const std::size_t per_thread = std::max<std::size_t>(1, threads) * per_chunk;
+  const std::size_t rounds = n / per_thread + (n % per_thread != 0);
+  return std::max<std::size_t>(1, std::min(n, rounds * std::max<std::size_t>(1, threads)));
+}
+}  // namespace detail
 
 /// Counts of one integrate() call.
 struct wisdom_holman_stats {
@@ -297,6 +313,8 @@ class wisdom_holman {
                     "must be > 0 (yr; the direction is that of t1 - t0)");
     detail::require(options.threads >= 1, where, "options.threads", options.threads, "must be >= 1");
     detail::require(options.segment_steps >= 1, where, "options.segment_steps", options.segment_steps,
+                    "must be >= 1");
+    detail::require(options.chunk_particles >= 1, where, "options.chunk_particles", options.chunk_particles,
                     "must be >= 1");
   }
 
@@ -575,7 +593,7 @@ struct wisdom_holman<System, Force, Removal>::run {
     }
     const vec3<T> rs0 = start.position[0], vs0 = start.velocity[0];
     const std::size_t n = out.size();
-    const std::size_t nchunks = std::max<std::size_t>(1, std::min<std::size_t>(wh.opt_.threads, n));
+    const std::size_t nchunks = detail::wh_chunk_count(n, wh.opt_.threads, wh.opt_.chunk_particles);
     chunks.resize(nchunks);
     for (std::size_t c = 0; c < nchunks; ++c) {
       const std::size_t lo = n * c / nchunks, hi = n * (c + 1) / nchunks;
@@ -629,7 +647,7 @@ struct wisdom_holman<System, Force, Removal>::run {
       std::vector<field_storage> ghost(at0.size());
       for (std::size_t o = 0; o < at0.size(); ++o)
         if (at0[o]->partial != T(0)) ghost_field(start, 0, at0[o]->partial, ghost[o]);
-      detail::run_parallel(chunks.size(), [&](std::size_t c) {
+      detail::run_dynamic(wh.opt_.threads, chunks.size(), [&](std::size_t c) {
         auto& ch = chunks[c];
         wh.step_end_accelerations(f0, ch, false);
         for (std::size_t o = 0; o < at0.size(); ++o) observe_chunk(f0, ch, T(0), *at0[o], ghost[o], snaps[o][c]);
@@ -653,7 +671,7 @@ struct wisdom_holman<System, Force, Removal>::run {
       for (std::size_t o = 0; o < seg_obs.size(); ++o)
         if (seg_obs[o]->partial != T(0)) ghost_field(fields[seg_obs[o]->k - k0 - 1], seg_obs[o]->k, seg_obs[o]->partial, ghost[o]);
       std::vector<std::vector<particle_batch<T>>> snaps(seg_obs.size(), std::vector<particle_batch<T>>(chunks.size()));
-      detail::run_parallel(chunks.size(), [&](std::size_t c) {
+      detail::run_dynamic(wh.opt_.threads, chunks.size(), [&](std::size_t c) {
         run_chunk(chunks[c], fields, k0, k1, seg_obs, ghost, snaps, c);
       });
       observe_ready(k1, snaps, first);
