@@ -217,7 +217,8 @@ TEST_CASE("thread count, chunk size and particle order change nothing", "[wisdom
   for (std::size_t i = start.size(); i-- > 0;) reversed.push_back(start.id(i), start.state(i));
   // chunk: particles per piece of the threads' work. 3002 particles in one
   // chunk, in 82 of 37 (threads taking the next free one; each chunk's
-  // drift ends in a padded tail block) and in 3002 of one.
+  // drift ends in a padded tail block), in 3002 of one, and in one per
+  // thread (chunk_particles at its largest).
   auto run = [&](particle_batch<> p, unsigned threads, std::size_t chunk) {
     keeler::wisdom_holman wh(planets(anchors::gm_star(), {{anchors::gm_planet(), pl}}),
                              {.dt = anchors::dt(), .threads = threads, .segment_steps = 100, .chunk_particles = chunk},
@@ -231,6 +232,7 @@ TEST_CASE("thread count, chunk size and particle order change nothing", "[wisdom
   others.push_back(run(reversed, 3, 1024));
   others.push_back(run(start, 2, 37));
   others.push_back(run(reversed, 1, 1));
+  others.push_back(run(start, 2, std::size_t(-1)));  // one chunk per thread
   REQUIRE(r1.size() >= 2);
   REQUIRE(p1.size() + r1.size() == start.size());
   const auto m1 = by_id(p1);

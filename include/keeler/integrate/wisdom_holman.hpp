@@ -99,9 +99,10 @@ namespace detail {
 /// (equal cores then finish together), of at most per_chunk particles each
 /// where n allows, none empty.
 inline std::size_t wh_chunk_count(std::size_t n, std::size_t threads, std::size_t per_chunk) {
-  const std::size_t per_thread = std::max<std::size_t>(1, threads) * per_chunk;
-  const std::size_t rounds = n / per_thread + (n % per_thread != 0);
-  return std::max<std::size_t>(1, std::min(n, rounds * std::max<std::size_t>(1, threads)));
+  const std::size_t th = std::max<std::size_t>(1, threads);
+  const std::size_t by_size = n / per_chunk + (n % per_chunk != 0);  // <= n: no overflow below
+  const std::size_t rounds = by_size / th + (by_size % th != 0);
+  return std::max<std::size_t>(1, std::min(n, std::max<std::size_t>(1, rounds) * th));
 }
 }  // namespace detail
 
