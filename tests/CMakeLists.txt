@@ -157,7 +157,7 @@ foreach(march x86-64-v3 x86-64-v4)
     COMMAND ${CMAKE_COMMAND} -D CXX=${CMAKE_CXX_COMPILER} -D MARCH=${march}
             -D SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/vectorize/kernels.cpp
             -D ROOT=${PROJECT_SOURCE_DIR}/include
-            -D "HEADERS=keeler/core/kepler_drift.hpp;keeler/forces/point_mass_gravity.hpp;keeler/integrate/removal.hpp;keeler/forces/fixed_orbits.hpp;keeler/integrate/planet_ephemeris.hpp"
+            -D "HEADERS=keeler/core/kepler_drift.hpp;keeler/forces/point_mass_gravity.hpp;keeler/integrate/removal.hpp;keeler/forces/fixed_orbits.hpp;keeler/integrate/planet_ephemeris.hpp;keeler/forces/force.hpp"
             -D "INCLUDES=$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;>;${Boost_INCLUDE_DIRS}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/vectorize/check.cmake)
   set_tests_properties(vectorize_${march} PROPERTIES LABELS build)

@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace {
@@ -87,4 +89,79 @@ TEST_CASE("the central fraction of a sum is the sum of its terms'", "[forces]") 
   double phi = 0.1;
   sum.add_central_fraction(p.view(), &phi);
   CHECK(phi == Approx(0.1 + 2 * 0.3).epsilon(1e-15));
+}
+
+TEST_CASE("the integrators' input check: its vectorized pass accepts exactly what the particle-by-particle rules accept",
+          "[forces][errors]") {
+  // check_particles_for first runs one vectorized pass and, only if that
+  // finds a fault, the per-particle checks that name it. If the pass
+  // accepted a state the rules reject, a bad state would reach the
+  // integrator unreported: every kind of fault, at the first, a middle and
+  // the last particle of a batch longer than a vector, must be seen by
+  // both; values at the edges of the rules must be accepted by both.
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double big = std::numeric_limits<double>::max();
+  const auto batch = [] {
+    keeler::particle_batch<> b;
+    for (int i = 0; i < 37; ++i) b.push_back(100 + i, {130.0 + i, 1.0, 0.5}, {0.0, 0.8, 0.01});
+    return b;
+  };
+  const auto rules_accept = [](const keeler::particle_batch<>& b, bool beta_zero) {
+    try {
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        keeler::detail::check_state("test", b.position(i), b.velocity(i));
+        if (beta_zero && b.beta()[i] != 0.0) return false;
+      }
+    } catch (const keeler::invalid_input&) {
+      return false;
+    }
+    return true;
+  };
+  int faults = 0;
+  for (const std::size_t at : {std::size_t(0), std::size_t(17), std::size_t(36)}) {
+    for (int comp = 0; comp < 6; ++comp) {
+      for (const double bad : {nan, inf, -inf}) {
+        auto b = batch();
+        double* arrays[6] = {b.x(), b.y(), b.z(), b.vx(), b.vy(), b.vz()};
+        arrays[comp][at] = bad;
+        CHECK_FALSE(rules_accept(b, true));
+        CHECK_FALSE(keeler::detail::particles_plainly_valid(b, true));
+        CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"),
+                          Catch::Contains("must be finite"));
+        ++faults;
+      }
+    }
+    // r = 0, and r so small that |r|^2 underflows to 0: both rules say |r| must be > 0.
+    for (const double r : {0.0, 1e-170}) {
+      auto b = batch();
+      b.x()[at] = r, b.y()[at] = r, b.z()[at] = r;
+      CHECK_FALSE(rules_accept(b, true));
+      CHECK_FALSE(keeler::detail::particles_plainly_valid(b, true));
+      CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"), Catch::Contains("|r| = "));
+    }
+    // beta != 0 without a policy that reads it.
+    auto b = batch();
+    b.beta()[at] = 0.1;
+    CHECK_FALSE(keeler::detail::particles_plainly_valid(b, true));
+    CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"),
+                      "where: particle id " + std::to_string(100 + at) +
+                          " has beta = 0.10000000000000001, but the force policy reads no beta (add "
+                          "keeler::radiation_force, or set beta = 0)");
+    CHECK(keeler::detail::particles_plainly_valid(b, false));
+    CHECK_NOTHROW(keeler::detail::check_particles_for<keeler::radiation_force<>>(b, "where"));
+  }
+  CHECK(faults == 54);
+  // At the edges, accepted by both: |x| = the largest double (its square
+  // overflows to inf > 0), and r = 1e-160 (its square a subnormal > 0).
+  for (const double edge : {big, -big, 1e-160}) {
+    auto b = batch();
+    b.x()[20] = edge, b.y()[20] = 0.0, b.z()[20] = 0.0, b.vz()[20] = -big;
+    CHECK(rules_accept(b, true));
+    CHECK(keeler::detail::particles_plainly_valid(b, true));
+    CHECK_NOTHROW(keeler::detail::check_particles_for<keeler::no_force>(b, "where"));
+  }
+  // Two faults: the message names the first.
+  auto b = batch();
+  b.vy()[30] = nan, b.vx()[12] = inf;
+  CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"), "where: v.x = inf must be finite (particle id 112)");
 }

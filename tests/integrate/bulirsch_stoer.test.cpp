@@ -174,7 +174,7 @@ TEST_CASE("invalid Bulirsch-Stoer input throws naming the value", "[bulirsch_sto
   keeler::particle_batch<> b;
   b.push_back(0, cartesian_state<>{{1, 0, 0}, {0, 1, 0}});
   b.vx()[0] = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_WITH(bs.integrate(b, 0, 1), "bulirsch_stoer::integrate: v.x = nan must be finite");
+  CHECK_THROWS_WITH(bs.integrate(b, 0, 1), "bulirsch_stoer::integrate: v.x = nan must be finite (particle id 0)");
   // A grain with beta but no force that reads it.
   keeler::particle_batch<> g;
   g.push_back(3, cartesian_state<>{{1, 0, 0}, {0, 1, 0}}, 0.1);

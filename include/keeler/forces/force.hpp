@@ -46,8 +46,10 @@
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/core/vector.hpp>
 
+#include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 #include <tuple>
@@ -282,10 +284,41 @@ void add_acceleration_part(const F& f, const body_field<T>& field, const particl
 /// What every integrator asks of the particles it is given: finite states,
 /// and beta != 0 only where the force policy reads beta (otherwise a grain's
 /// radiation would be silently left out).
+/// Whether every particle has a finite state with r != 0 (check_state's
+/// rules) and, if beta_zero, beta = 0: one pass over the arrays that
+/// vectorizes, with no per-particle message to build. |x| <= max is false
+/// for NaN and +-inf alike; x^2 + y^2 + z^2 > 0 (terms >= 0, so in any order
+/// of summation) is r.squaredNorm() > 0.
+template <class T>
+bool particles_plainly_valid(const particle_batch<T>& b, bool beta_zero) {
+  const std::size_t n = b.size();
+  const T *x = b.x(), *y = b.y(), *z = b.z(), *vx = b.vx(), *vy = b.vy(), *vz = b.vz(), *beta = b.beta();
+  const T big = std::numeric_limits<T>::max();
+  unsigned bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // vectorizes: input check (tests/vectorize)
+    using std::abs;
+    const bool finite = (abs(x[i]) <= big) & (abs(y[i]) <= big) & (abs(z[i]) <= big) & (abs(vx[i]) <= big) &
+                        (abs(vy[i]) <= big) & (abs(vz[i]) <= big);
+    const bool nonzero = x[i] * x[i] + y[i] * y[i] + z[i] * z[i] > T(0);
+    const bool beta_ok = !beta_zero | (beta[i] == T(0));
+    bad |= unsigned(!(finite & nonzero & beta_ok));
+  }
+  return bad == 0;
+}
+
 template <class F, class T>
 void check_particles_for(const particle_batch<T>& b, const char* where) {
+  // The usual case, a valid batch, in one vectorized pass (the checks below
+  // build their names and messages particle by particle: at 10^4 particles
+  // they took ~60% of a one-step Wisdom-Holman call); they run only to name
+  // the first particle that breaks a rule.
+  if (particles_plainly_valid(b, !uses_beta_v<F>)) return;
   for (std::size_t i = 0; i < b.size(); ++i) {
-    check_state(where, b.position(i), b.velocity(i));
+    try {
+      check_state(where, b.position(i), b.velocity(i));
+    } catch (const invalid_input& err) {
+      throw invalid_input(std::string(err.what()) + " (particle id " + std::to_string(b.id(i)) + ")");
+    }
     if constexpr (!uses_beta_v<F>) {
       if (b.beta()[i] != T(0))
         throw invalid_input(std::string(where) + ": particle id " + std::to_string(b.id(i)) + " has beta = " +

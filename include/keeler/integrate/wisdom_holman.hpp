@@ -392,11 +392,16 @@ class wisdom_holman {
 
   void check_particles(const particle_batch<T>& b, const char* where) const {
     detail::check_particles_for<Force>(b, where);
-    if constexpr (central)
+    if constexpr (central) {
+      const T* beta = b.beta();
+      unsigned bad = 0;
+      for (std::size_t i = 0; i < b.size(); ++i) bad |= unsigned(!(beta[i] < T(1)));
+      if (bad == 0) return;  // the message below, built per particle, only to name the first beta >= 1
       for (std::size_t i = 0; i < b.size(); ++i)
         detail::require(b.beta()[i] < T(1), where, "beta of particle id " + std::to_string(b.id(i)), b.beta()[i],
                         "must be < 1: the map's drift about G M (1 - beta) needs a bound Kepler problem "
                         "(Bulirsch-Stoer follows any beta)");
+    }
   }
 
   // The field's gravity with the drift's Kepler term taken out, plus the
