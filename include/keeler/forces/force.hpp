@@ -297,11 +297,11 @@ bool particles_plainly_valid(const particle_batch<T>& b, bool beta_zero) {
   unsigned bad = 0;
   for (std::size_t i = 0; i < n; ++i) {  // vectorizes: input check (tests/vectorize)
     using std::abs;
-    const bool finite = (abs(x[i]) <= big) & (abs(y[i]) <= big) & (abs(z[i]) <= big) & (abs(vx[i]) <= big) &
-                        (abs(vy[i]) <= big) & (abs(vz[i]) <= big);
-    const bool nonzero = x[i] * x[i] + y[i] * y[i] + z[i] * z[i] > T(0);
-    const bool beta_ok = !beta_zero | (beta[i] == T(0));
-    bad |= unsigned(!(finite & nonzero & beta_ok));
+    const unsigned finite = unsigned(abs(x[i]) <= big) & unsigned(abs(y[i]) <= big) & unsigned(abs(z[i]) <= big) &
+                            unsigned(abs(vx[i]) <= big) & unsigned(abs(vy[i]) <= big) & unsigned(abs(vz[i]) <= big);
+    const unsigned nonzero = unsigned(x[i] * x[i] + y[i] * y[i] + z[i] * z[i] > T(0));
+    const unsigned beta_ok = unsigned(!beta_zero) | unsigned(beta[i] == T(0));
+    bad |= (finite & nonzero & beta_ok) ^ 1u;
   }
   return bad == 0;
 }
