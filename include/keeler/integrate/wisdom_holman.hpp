@@ -601,10 +601,11 @@ struct wisdom_holman<System, Force, Removal>::run {
     const std::size_t n = out.size();
     const std::size_t nchunks = detail::wh_chunk_count(n, wh.opt_.threads, wh.opt_.chunk_particles);
     chunks.resize(nchunks);
-    for (std::size_t c = 0; c < nchunks; ++c) {
-      const std::size_t lo = n * c / nchunks, hi = n * (c + 1) / nchunks;
+    // Chunk c, particles [lo, hi) of the batch, in the map's frame (filled
+    // by the threads, in the first segment's pass).
+    const auto fill_chunk = [&](std::size_t c) {
       auto& ch = chunks[c];
-      ch.p = out.slice(lo, hi);
+      ch.p = out.slice(n * c / nchunks, n * (c + 1) / nchunks);
       shift(ch.p, rs0, vs0);
       if constexpr (central) {
         // Each particle's drift GM: kepler_gm - phi G M_star; stored for the
@@ -616,7 +617,7 @@ struct wisdom_holman<System, Force, Removal>::run {
         for (std::size_t i = 0; i < ch.p.size(); ++i)
           ch.drift_gm[i] = own_planets ? kepler_gm - phi[i] * gs : -phi[i] * gs;
       }
-    }
+    };
     std::vector<observation> want;
     for (const T t : detail::observation_times(obs, t0, t1)) {
       const T x = std::abs(t - t0) / wh.opt_.dt;
@@ -626,42 +627,42 @@ struct wisdom_holman<System, Force, Removal>::run {
       want.push_back({t, k, std::abs(rest) <= T(1e-9) * wh.opt_.dt ? T(0) : rest});
     }
     std::size_t next_obs = 0;
-    auto observe_ready = [&](std::uint64_t k_done, std::vector<std::vector<particle_batch<T>>>& snaps,
-                             std::size_t first) {
-      for (std::size_t o = first; o < next_obs; ++o) {
+    // Observations first .. first + snaps.size() - 1, each from its chunks' parts.
+    auto observe_ready = [&](std::vector<std::vector<particle_batch<T>>>& snaps, std::size_t first) {
+      for (std::size_t o = 0; o < snaps.size(); ++o) {
         particle_batch<T> all;
-        for (auto& part : snaps[o - first])
-          for (std::size_t i = 0; i < part.size(); ++i) all.push_back(part, i);
-        obs(want[o].t, static_cast<const particle_batch<T>&>(all));
+        for (auto& part : snaps[o]) all.append(part);
+        obs(want[first + o].t, static_cast<const particle_batch<T>&>(all));
       }
-      (void)k_done;
     };
     if (steps == 0) {  // t1 = t0: the particles as they are
       for (; next_obs < want.size(); ++next_obs) obs(want[next_obs].t, static_cast<const particle_batch<T>&>(out));
       return;
     }
-    // The opening half kick.
+    // The opening half kick, and the observations at t0: done by each chunk
+    // at the start of the first segment's pass (one pass of the threads
+    // fewer per call: each pass costs a thread start, ~0.1 ms on the VMs of
+    // docs/wisdom_holman.md, "Threads and determinism").
     const T h1 = step_length(1);
     if constexpr (own_planets) planets[0].open(h1);
-    {
-      const auto f0 = start.view(t0);
-      std::vector<std::vector<particle_batch<T>>> snaps;
-      const std::size_t first = next_obs;
-      std::vector<const observation*> at0;
-      while (next_obs < want.size() && want[next_obs].k == 0) at0.push_back(&want[next_obs++]);
-      snaps.resize(at0.size(), std::vector<particle_batch<T>>(chunks.size()));
-      std::vector<field_storage> ghost(at0.size());
-      for (std::size_t o = 0; o < at0.size(); ++o)
-        if (at0[o]->partial != T(0)) ghost_field(start, 0, at0[o]->partial, ghost[o]);
-      detail::run_dynamic(wh.opt_.threads, chunks.size(), [&](std::size_t c) {
-        auto& ch = chunks[c];
-        wh.step_end_accelerations(f0, ch, false);
-        for (std::size_t o = 0; o < at0.size(); ++o) observe_chunk(f0, ch, T(0), *at0[o], ghost[o], snaps[o][c]);
-        wh.kick_in_place(f0, ch, h1 / T(2));
-      });
-      observe_ready(0, snaps, first);
-    }
-    // Segments: the planets first, then the chunks.
+    const auto f0 = start.view(t0);
+    const std::size_t first0 = next_obs;
+    std::vector<const observation*> at0;
+    while (next_obs < want.size() && want[next_obs].k == 0) at0.push_back(&want[next_obs++]);
+    std::vector<std::vector<particle_batch<T>>> snaps0(at0.size(), std::vector<particle_batch<T>>(chunks.size()));
+    std::vector<field_storage> ghost0(at0.size());
+    for (std::size_t o = 0; o < at0.size(); ++o)
+      if (at0[o]->partial != T(0)) ghost_field(start, 0, at0[o]->partial, ghost0[o]);
+    const auto open_chunk = [&](std::size_t c) {
+      fill_chunk(c);
+      auto& ch = chunks[c];
+      wh.step_end_accelerations(f0, ch, false);
+      for (std::size_t o = 0; o < at0.size(); ++o) observe_chunk(f0, ch, T(0), *at0[o], ghost0[o], snaps0[o][c]);
+      wh.kick_in_place(f0, ch, h1 / T(2));
+    };
+    // Segments: the planets first, then the chunks; after the last step,
+    // each chunk back to heliocentric at the end (the planets' last field).
+    field_storage end;
     for (std::uint64_t k0 = 0; k0 < steps;) {
       const std::uint64_t k1 = std::min<std::uint64_t>(steps, k0 + wh.opt_.segment_steps);
       std::vector<field_storage> fields(k1 - k0);  // fields[i]: the step end k0 + 1 + i
@@ -669,6 +670,10 @@ struct wisdom_holman<System, Force, Removal>::run {
         auto& f = fields[k - k0 - 1];
         if constexpr (own_planets) planets[0].step(step_length(k), k < steps ? step_length(k + 1) : T(0), k, f);
         else field_at_step(k, f);
+      }
+      if (k1 == steps) {
+        if constexpr (own_planets) planets[0].field_now(end);
+        else end.position = {vec3<T>::Zero()}, end.velocity = {vec3<T>::Zero()};
       }
       const std::size_t first = next_obs;
       std::vector<const observation*> seg_obs;
@@ -678,20 +683,19 @@ struct wisdom_holman<System, Force, Removal>::run {
         if (seg_obs[o]->partial != T(0)) ghost_field(fields[seg_obs[o]->k - k0 - 1], seg_obs[o]->k, seg_obs[o]->partial, ghost[o]);
       std::vector<std::vector<particle_batch<T>>> snaps(seg_obs.size(), std::vector<particle_batch<T>>(chunks.size()));
       detail::run_dynamic(wh.opt_.threads, chunks.size(), [&](std::size_t c) {
+        if (k0 == 0) open_chunk(c);
         run_chunk(chunks[c], fields, k0, k1, seg_obs, ghost, snaps, c);
+        if (k1 == steps) shift(chunks[c].p, vec3<T>(-end.position[0]), vec3<T>(-end.velocity[0]));
       });
-      observe_ready(k1, snaps, first);
+      if (k0 == 0) observe_ready(snaps0, first0);
+      observe_ready(snaps, first);
       k0 = k1;
     }
-    // Back to the caller's batch, heliocentric, in input order.
-    field_storage end;
-    if constexpr (own_planets) planets[0].field_now(end);
-    else end.position = {vec3<T>::Zero()}, end.velocity = {vec3<T>::Zero()};
+    // Back to the caller's batch, in input order.
     particle_batch<T> result;
     result.reserve(n);
     std::vector<removal_record<T>> fresh;
     for (auto& ch : chunks) {
-      shift(ch.p, vec3<T>(-end.position[0]), vec3<T>(-end.velocity[0]));
       result.append(ch.p);
       stats.universal_drifts += ch.universal;
       fresh.insert(fresh.end(), ch.removed.begin(), ch.removed.end());
