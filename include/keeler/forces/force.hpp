@@ -281,9 +281,6 @@ void add_acceleration_part(const F& f, const body_field<T>& field, const particl
     f.add_acceleration(field, p, a);
 }
 
-/// What every integrator asks of the particles it is given: finite states,
-/// and beta != 0 only where the force policy reads beta (otherwise a grain's
-/// radiation would be silently left out).
 /// Whether every particle has a finite state with r != 0 (check_state's
 /// rules) and, if beta_zero, beta = 0: one pass over the arrays that
 /// vectorizes, with no per-particle message to build. |x| <= max is false
@@ -306,12 +303,16 @@ bool particles_plainly_valid(const particle_batch<T>& b, bool beta_zero) {
   return bad == 0;
 }
 
+/// What every integrator asks of the particles it is given: finite states,
+/// and beta != 0 only where the force policy reads beta (otherwise a grain's
+/// radiation would be silently left out).
 template <class F, class T>
 void check_particles_for(const particle_batch<T>& b, const char* where) {
   // The usual case, a valid batch, in one vectorized pass (the checks below
   // build their names and messages particle by particle: at 10^4 particles
   // they took ~60% of a one-step Wisdom-Holman call); they run only to name
-  // the first particle that breaks a rule.
+  // the first particle that breaks a rule. The pass must never accept what
+  // the rules reject (tested); where it rejects, the rules decide.
   if (particles_plainly_valid(b, !uses_beta_v<F>)) return;
   for (std::size_t i = 0; i < b.size(); ++i) {
     try {
