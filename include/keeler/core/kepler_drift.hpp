@@ -525,6 +525,13 @@ KEELER_IVDEP
   }
 }
 
+/// Whether all m flags are set (a vectorized AND of the flags, 0 or 1 each).
+inline bool all_converged(std::size_t m, const drift_flag* __restrict ok) {
+  unsigned all = 1;
+  for (std::size_t k = 0; k < m; ++k) all &= ok[k];  // vectorizes: drift flags (tests/vectorize)
+  return all != 0;
+}
+
 /// 1/|r|^3 of a position, as a kick's central term computes it (for the
 /// lanes the elliptic kernel did not finish).
 template <class T>
@@ -633,6 +640,11 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
         }
       }
     }
+    // Usually every lane of a block converged: one vectorized pass over the
+    // flags says so, and the lane-by-lane scan (a branch per particle, ~5%
+    // of a Wisdom-Holman step on the Zen 5 of docs/wisdom_holman.md) runs
+    // only for a block that has a lane to rescue.
+    if (all_converged(m, ok)) continue;
     for (std::size_t k = 0; k < m; ++k) {
       if (ok[k]) continue;
       const std::size_t i = b + k;  // unchanged by the fast pass
