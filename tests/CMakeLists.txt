@@ -13,6 +13,7 @@ add_executable(keeler_tests
   core/anomaly.test.cpp
   core/elements.test.cpp
   core/kepler_drift.test.cpp
+  core/parallel.test.cpp
   forces/force.test.cpp
   forces/point_mass_gravity.test.cpp
   forces/radiation.test.cpp

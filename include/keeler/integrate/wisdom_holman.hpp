@@ -641,8 +641,9 @@ struct wisdom_holman<System, Force, Removal>::run {
     }
     // The opening half kick, and the observations at t0: done by each chunk
     // at the start of the first segment's pass (one pass of the threads
-    // fewer per call: each pass costs a thread start, ~0.1 ms on the VMs of
-    // docs/wisdom_holman.md, "Threads and determinism").
+    // fewer per call: a pass cost a thread start, ~0.1 ms on the VMs of
+    // docs/wisdom_holman.md, "Threads and determinism", before the threads
+    // came from a pool, and still costs waking the pool's workers).
     const T h1 = step_length(1);
     if constexpr (own_planets) planets[0].open(h1);
     const auto f0 = start.view(t0);
