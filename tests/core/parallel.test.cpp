@@ -13,6 +13,13 @@
 #include <thread>
 #include <vector>
 
+#if defined(__unix__)
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#endif
+
 namespace kd = keeler::detail;
 
 TEST_CASE("run_parallel runs each k once: k = 0 on the caller's thread, the others on other threads",
@@ -84,4 +91,27 @@ TEST_CASE("a pass started inside a pass, and passes from several threads at once
     });
   for (auto& t : callers) t.join();
   for (const std::size_t s : sums) REQUIRE(s == 50 * (40 * 39 / 2));
+}
+
+TEST_CASE("a process forked after the pool started runs its passes on threads of its own", "[parallel]") {
+#if defined(__unix__)
+  std::atomic<int> warm{0};
+  kd::run_parallel(2, [&](std::size_t) { warm.fetch_add(1); });  // the pool has a worker now
+  REQUIRE(warm.load() == 2);
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    // The parent's workers are not in this process: a pass handed to them
+    // would wait forever, and so would joining them at exit. SIGALRM ends
+    // a child that hangs, and the parent sees it killed.
+    alarm(60);
+    std::atomic<int> runs{0};
+    kd::run_parallel(3, [&](std::size_t) { runs.fetch_add(1); });
+    std::exit(runs.load() == 3 ? 0 : 1);  // exit, not _exit: the pool's destructor runs too
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) == 0);
+#endif
 }

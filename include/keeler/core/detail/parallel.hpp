@@ -31,6 +31,10 @@
 #if defined(__linux__)
 #include <sched.h>
 #endif
+#if defined(__unix__)
+#include <unistd.h>
+#endif
+#include <memory>
 
 KEELER_NAMESPACE_BEGIN
 namespace detail {
@@ -56,6 +60,15 @@ inline std::size_t allowed_cpus() noexcept {
   return std::max<std::size_t>(1, std::thread::hardware_concurrency());
 }
 
+/// The process's id (0 where there is no getpid).
+inline long process_id() noexcept {
+#if defined(__unix__)
+  return long(::getpid());
+#else
+  return 0;
+#endif
+}
+
 /// Spins until ready() or for pool_spin_time (not at all unless spin);
 /// returns ready()'s last value.
 template <class Ready>
@@ -71,7 +84,9 @@ bool spin_until(bool spin, Ready ready) {
 
 /// The process's worker threads. try_run hands out one pass at a time;
 /// a caller that finds the pool in use (another thread's pass, or a pass
-/// started from inside a pass) is told so and starts threads of its own.
+/// started from inside a pass) is told so and starts threads of its own,
+/// and so does a process forked from the one that started the pool (its
+/// workers did not come along).
 class thread_pool {
  public:
   static thread_pool& shared() {
@@ -83,6 +98,10 @@ class thread_pool {
   thread_pool(const thread_pool&) = delete;
   thread_pool& operator=(const thread_pool&) = delete;
   ~thread_pool() {
+    if (process_id() != pid_) {  // a forked child: the workers are the parent's
+      (void)w_.release();  // left alone, not joined or destroyed (the process is ending)
+      return;
+    }
     {
       std::lock_guard<std::mutex> lock(m_);
       stop_ = true;
@@ -97,7 +116,7 @@ class thread_pool {
   /// not throw. Returns false, having run nothing, if the pool is in use.
   template <class Work>
   bool try_run(std::size_t n, Work& work) {
-    if (busy_.test_and_set(std::memory_order_acquire)) return false;
+    if (process_id() != pid_ || busy_.test_and_set(std::memory_order_acquire)) return false;
     struct release {
       std::atomic_flag& f;
       ~release() { f.clear(std::memory_order_release); }
@@ -153,10 +172,20 @@ class thread_pool {
     }
   }
 
+  // The workers and what they wait on, on the heap: a forked child leaves
+  // them alone (a condition variable that had waiters in the parent cannot
+  // be destroyed in the child: its destructor waits for them forever).
+  struct waiting {
+    std::mutex m;
+    std::condition_variable wake, done;
+    std::vector<std::thread> workers;
+  };
   std::atomic_flag busy_ = ATOMIC_FLAG_INIT;
-  std::mutex m_;
-  std::condition_variable wake_, done_;
-  std::vector<std::thread> workers_;
+  std::unique_ptr<waiting> w_ = std::make_unique<waiting>();
+  std::mutex& m_ = w_->m;
+  std::condition_variable &wake_ = w_->wake, &done_ = w_->done;
+  std::vector<std::thread>& workers_ = w_->workers;
+  const long pid_ = process_id();
   std::atomic<std::uint64_t> gen_{0};  // a new pass (or the stop) bumps it
   std::atomic<std::size_t> pending_{0};
   std::atomic<bool> spin_{false};  // the pass's threads have a core each
