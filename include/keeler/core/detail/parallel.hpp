@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -34,7 +35,6 @@
 #if defined(__unix__)
 #include <unistd.h>
 #endif
-#include <memory>
 
 KEELER_NAMESPACE_BEGIN
 namespace detail {
