@@ -4,7 +4,7 @@
 // r_max = 1000 au removal on, as in the paper's Step 1.
 //
 // BM_wisdom_holman_step/N          one thread, N particles
-// BM_wisdom_holman_step_threads/N  two threads
+// BM_wisdom_holman_step_threads/N  two threads (N = 1000 and 10^4)
 // BM_wisdom_holman_scalar_reference/N  the same map written the plain way,
 //   one particle at a time: per step, the planet's Kepler drift, then for
 //   each particle the scalar kepler_drift about G M_star (heliocentric, as
@@ -110,5 +110,8 @@ void BM_wisdom_holman_scalar_reference(benchmark::State& st) {
 }
 BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(1000)->Iterations(iterations_1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond);
+// Two threads on few particles too: ~550 left of 1000, two chunks, where
+// what each pass of the threads costs to start shows most.
+BENCHMARK(BM_wisdom_holman_step_threads)->Arg(1000)->Iterations(iterations_1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_wisdom_holman_step_threads)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 }  // namespace
