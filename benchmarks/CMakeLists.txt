@@ -41,7 +41,7 @@ endif()
 
 # The same benchmarks compiled (not linked, not run) for AVX2 only
 # (x86-64-v3), whatever this build's -march, so that the AVX2 path of the
-# kernels cannot stop compiling on an AVX-512 machine (issue 13). Not
+# kernels cannot stop compiling on an AVX-512 machine. Not
 # linked to keeler_project_options: its -march would come after this one.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_library(keeler_benchmarks_x86_64_v3 OBJECT kepler_drift.bench.cpp wisdom_holman.bench.cpp secular.bench.cpp

@@ -5,8 +5,7 @@
 //
 // BM_bulirsch_stoer_orbit/k:      keeler's integrator at eps = 10^-k (k = 8 is
 //   the setting; 10 and 12 for comparisons at equal final error).
-// BM_bulirsch_stoer_orbit_1000/k: the same with 1000 grains (ANCHORS.md's
-//   REBOUND BS figure for many particles is for 1000 in one system).
+// BM_bulirsch_stoer_orbit_1000/k: the same with 1000 grains.
 // BM_bulirsch_stoer_threads/n:    eps = 1e-12 on n threads.
 // BM_bulirsch_stoer_orbit_two_planets/k: the same grains with a second
 //   planet (0.5 M_J at 70 au, e = 0.05) and both planets moving under their
@@ -23,7 +22,7 @@
 // sides that a particle's step needed; the rest are lanes waiting for the
 // other lanes of their group to decide their step, or idle at the end),
 // us_per_particle_orbit (wall time per particle per orbit of a
-// 140 au particle, 1092 yr as in ANCHORS.md... here the orbit of each
+// 140 au particle, 1092 yr... here the orbit of each
 // particle about G M (1 - beta)), rhs_per_orbit, final_rel_error (the
 // largest position error at 10^4 yr against a keeler run at eps = 1e-14,
 // relative to r), median_rel_error (keeler: the median particle's; among

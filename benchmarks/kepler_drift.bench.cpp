@@ -1,4 +1,4 @@
-// Kepler drift benchmarks on the ANCHORS test system (../shared/ANCHORS.md):
+// Kepler drift benchmarks on the benchmark system (tests/support/anchors_system.hpp):
 // 10^4 particles, a uniform in 120-140 au, e ~ 0.11 aligned with the planet,
 // i <= 0.025 rad, about a 2.3 Msun star, dt = 15000 d.
 //

@@ -1,5 +1,5 @@
-// Strong scaling of the MPI layer (keeler/parallel/mpi.hpp) on the ANCHORS
-// test system (../shared/ANCHORS.md; Step 1 of Chiang et al. 2009): 10^4
+// Strong scaling of the MPI layer (keeler/parallel/mpi.hpp) on the
+// benchmark system (tests/support/anchors_system.hpp; Step 1 of Chiang et al. 2009): 10^4
 // test particles, star + 1 M_J planet, dt = 15000 d, Hill-sphere and
 // r_max removal. Each iteration is keeler::mpi::integrate_distributed over
 // 1024 steps from the same start: split, integrate the rank's share (with

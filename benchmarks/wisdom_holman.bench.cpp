@@ -1,4 +1,4 @@
-// Wisdom-Holman benchmarks on the ANCHORS test system (../shared/ANCHORS.md):
+// Wisdom-Holman benchmarks on the benchmark system (tests/support/anchors_system.hpp):
 // star 2.3 Msun, planet 1 M_J at a = 109 au, e = 0.123, test particles with
 // a in 120-140 au, e ~ 0.11, i <= 0.025; dt = 15000 d; Hill-sphere and
 // r_max = 1000 au removal on, as in the paper's Step 1.
@@ -10,8 +10,8 @@
 //   each particle the scalar kepler_drift about G M_star (heliocentric, as
 //   swift_whm), the kick from the planet's direct and indirect terms and
 //   the Hill-sphere and r_max checks; a latency-bound stand-in for REBOUND's
-//   WHFast (which ANCHORS.md measured at ~1.1x this kind of loop's cost on
-//   Zen 5), built with the same flags in the same run, so that the ratio
+//   WHFast (docs/benchmarks.md compares the two), built with the same flags
+//   in the same run, so that the ratio
 //   BM_wisdom_holman_step / this holds on the machine at hand.
 // Counter ns_per_particle_step: wall time per particle per step, counting
 // the particles left at the start of each 256-step call (both forms: the

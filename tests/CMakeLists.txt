@@ -9,24 +9,27 @@ add_executable(keeler_tests
   core/constants.test.cpp
   core/vector.test.cpp
   core/particle_batch.test.cpp
+  core/body_field.test.cpp
   core/random.test.cpp
   core/anomaly.test.cpp
   core/elements.test.cpp
   core/kepler_drift.test.cpp
-  core/parallel.test.cpp
+  parallel/thread_pool.test.cpp
   forces/force.test.cpp
   forces/point_mass_gravity.test.cpp
   forces/radiation.test.cpp
-  forces/fixed_orbits.test.cpp
-  forces/planetary_system.test.cpp
+  systems/fixed_orbits.test.cpp
+  systems/planetary_system.test.cpp
   integrate/removal.test.cpp
   integrate/observer.test.cpp
   integrate/wisdom_holman.test.cpp
   integrate/bulirsch_stoer_parts.test.cpp
   integrate/bulirsch_stoer.test.cpp
   integrate/bulirsch_stoer_floor.test.cpp
-  integrate/planet_ephemeris.test.cpp
+  systems/planet_ephemeris.test.cpp
   integrate/integrator_contract.test.cpp
+  integrate/integrator.test.cpp
+  integrate/driver.test.cpp
   integrate/ensemble.test.cpp
   secular/laplace_coefficients.test.cpp
   secular/laplace_lagrange.test.cpp
@@ -39,20 +42,27 @@ add_executable(keeler_tests
   io/csv.test.cpp
   io/replace_file.test.cpp
   io/checkpoint.test.cpp
-  keeler.test.cpp
-  examples/fomalhaut.test.cpp
-  examples/fomalhaut_config.test.cpp)
+  keeler.test.cpp)
 target_link_libraries(keeler_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
-target_include_directories(keeler_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
-# The example's run files are TOML (toml++, header-only).
-find_path(KEELER_TOMLPP_INCLUDE toml++/toml.h REQUIRED)
-target_include_directories(keeler_tests SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE})
-target_compile_definitions(keeler_tests PRIVATE KEELER_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+target_include_directories(keeler_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(keeler_tests PRIVATE
   KEELER_PROJECT_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
   KEELER_PROJECT_VERSION_MINOR=${PROJECT_VERSION_MINOR}
   KEELER_PROJECT_VERSION_PATCH=${PROJECT_VERSION_PATCH})
 catch_discover_tests(keeler_tests)
+
+# The Fomalhaut example's code, under test in its own executable, built
+# where the example's dependency for its run files (toml++) is installed;
+# the library's tests above need none of the example's dependencies.
+find_path(KEELER_TOMLPP_INCLUDE toml++/toml.h)
+if(KEELER_TOMLPP_INCLUDE)
+  add_executable(keeler_example_tests main.test.cpp examples/fomalhaut.test.cpp examples/fomalhaut_config.test.cpp)
+  target_link_libraries(keeler_example_tests PRIVATE keeler::keeler keeler_project_options Catch2::Catch2)
+  target_include_directories(keeler_example_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+  target_include_directories(keeler_example_tests SYSTEM PRIVATE ${KEELER_TOMLPP_INCLUDE})
+  target_compile_definitions(keeler_example_tests PRIVATE KEELER_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  catch_discover_tests(keeler_example_tests PROPERTIES LABELS example)
+endif()
 
 # The Fomalhaut calibration run for real at small scale (about a minute):
 # its own executable, label "long" (CI's sanitizer step does not build it:
@@ -113,6 +123,7 @@ keeler_compile_fail(not_a_force_policy "is not a force policy")
 keeler_compile_fail(not_a_removal_rule "is not a removal rule")
 keeler_compile_fail(not_a_planetary_system "planetary_system")
 keeler_compile_fail(observer_without_times "observer")
+keeler_compile_fail(carries_planets_without_reset "reset_system")
 
 # The README's first program is this test's code, and docs/index.md opens
 # with the same program: extracted from both at configure time.
@@ -133,14 +144,58 @@ function(keeler_extract_program doc out)
   file(WRITE ${out} "${code}")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${doc})
 endfunction()
+# The block the README says the program prints (after "first-program-output: begin").
+function(keeler_extract_output doc out)
+  file(READ ${doc} text)
+  string(FIND "${text}" "<!-- first-program-output: begin -->" b)
+  if(b EQUAL -1)
+    message(FATAL_ERROR "${doc}: no first-program-output block")
+  endif()
+  string(SUBSTRING "${text}" ${b} -1 rest)
+  string(FIND "${rest}" "```\n" f)
+  math(EXPR start "${f} + 4")
+  string(SUBSTRING "${rest}" ${start} -1 body)
+  string(FIND "${body}" "```" stop)
+  string(SUBSTRING "${body}" 0 ${stop} printed)
+  file(WRITE ${out} "${printed}")
+endfunction()
 keeler_extract_program(${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_program.cpp)
+keeler_extract_output(${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_program_output.txt)
 keeler_extract_program(${PROJECT_SOURCE_DIR}/docs/index.md ${CMAKE_CURRENT_BINARY_DIR}/index_program.cpp)
 add_executable(readme_program ${CMAKE_CURRENT_BINARY_DIR}/readme_program.cpp)
 target_link_libraries(readme_program PRIVATE keeler::keeler keeler_project_options)
-add_test(NAME readme_program COMMAND readme_program)
+add_test(NAME readme_program
+  COMMAND ${CMAKE_COMMAND} -D PROGRAM=$<TARGET_FILE:readme_program>
+          -D EXPECTED=${CMAKE_CURRENT_BINARY_DIR}/readme_program_output.txt
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_output.cmake)
 add_test(NAME readme_program_in_docs
   COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/readme_program.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/index_program.cpp)
+
+# docs/extending.md's programs: each extracted from the page, built and run
+# (each checks its own physics and returns non-zero if the check fails).
+function(keeler_doc_program doc name out)
+  file(READ ${doc} text)
+  string(FIND "${text}" "<!-- program: ${name} -->" b)
+  if(b EQUAL -1)
+    message(FATAL_ERROR "${doc}: no program '${name}'")
+  endif()
+  string(SUBSTRING "${text}" ${b} -1 rest)
+  string(FIND "${rest}" "```cpp\n" f)
+  math(EXPR start "${f} + 7")
+  string(SUBSTRING "${rest}" ${start} -1 body)
+  string(FIND "${body}" "\n```" stop)
+  math(EXPR len "${stop} + 1")
+  string(SUBSTRING "${body}" 0 ${len} code)
+  file(WRITE ${out} "${code}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${doc})
+endfunction()
+foreach(part force removal system integrator)
+  keeler_doc_program(${PROJECT_SOURCE_DIR}/docs/extending.md ${part} ${CMAKE_CURRENT_BINARY_DIR}/extending_${part}.cpp)
+  add_executable(extending_${part} ${CMAKE_CURRENT_BINARY_DIR}/extending_${part}.cpp)
+  target_link_libraries(extending_${part} PRIVATE keeler::keeler keeler_project_options)
+  add_test(NAME extending_${part} COMMAND extending_${part})
+endforeach()
 
 # The Kepler drift over random conics (tests/tools/kepler_sweep.cpp): 10^6 of
 # them here; `build/tests/kepler_sweep --count 1e8` runs the full sweep.
@@ -158,7 +213,7 @@ foreach(march x86-64-v3 x86-64-v4)
     COMMAND ${CMAKE_COMMAND} -D CXX=${CMAKE_CXX_COMPILER} -D MARCH=${march}
             -D SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/vectorize/kernels.cpp
             -D ROOT=${PROJECT_SOURCE_DIR}/include
-            -D "HEADERS=keeler/core/kepler_drift.hpp;keeler/forces/point_mass_gravity.hpp;keeler/integrate/removal.hpp;keeler/forces/fixed_orbits.hpp;keeler/integrate/planet_ephemeris.hpp;keeler/forces/force.hpp"
+            -D "HEADERS=keeler/core/kepler_drift.hpp;keeler/forces/point_mass_gravity.hpp;keeler/integrate/removal.hpp;keeler/systems/fixed_orbits.hpp;keeler/systems/planet_ephemeris.hpp;keeler/forces/force.hpp"
             -D "INCLUDES=$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;>;${Boost_INCLUDE_DIRS}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/vectorize/check.cmake)
   set_tests_properties(vectorize_${march} PROPERTIES LABELS build)

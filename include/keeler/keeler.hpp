@@ -3,6 +3,7 @@
 #pragma once
 
 #include <keeler/core/anomaly.hpp>
+#include <keeler/core/body_field.hpp>
 #include <keeler/core/config.hpp>
 #include <keeler/core/constants.hpp>
 #include <keeler/core/elements.hpp>
@@ -15,22 +16,25 @@
 #include <keeler/disk/grains.hpp>
 #include <keeler/disk/optical_depth.hpp>
 #include <keeler/disk/wire_binning.hpp>
-#include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/forces/force.hpp>
-#include <keeler/forces/planetary_system.hpp>
 #include <keeler/forces/point_mass_gravity.hpp>
 #include <keeler/forces/radiation.hpp>
 #include <keeler/integrate/bulirsch_stoer.hpp>
 #include <keeler/integrate/bulirsch_stoer_parts.hpp>
+#include <keeler/integrate/driver.hpp>
 #include <keeler/integrate/ensemble.hpp>
+#include <keeler/integrate/integrator.hpp>
 #include <keeler/integrate/observer.hpp>
-#include <keeler/integrate/planet_ephemeris.hpp>
 #include <keeler/integrate/removal.hpp>
 #include <keeler/integrate/wisdom_holman.hpp>
 #include <keeler/io/checkpoint.hpp>
 #include <keeler/io/csv.hpp>
 #include <keeler/io/npy.hpp>
 #include <keeler/io/replace_file.hpp>
+#include <keeler/parallel/thread_pool.hpp>
 #include <keeler/secular/forced_orbit.hpp>
 #include <keeler/secular/laplace_coefficients.hpp>
 #include <keeler/secular/laplace_lagrange.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
+#include <keeler/systems/planet_ephemeris.hpp>
+#include <keeler/systems/planetary_system.hpp>

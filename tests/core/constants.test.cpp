@@ -6,9 +6,11 @@
 
 using namespace keeler::constants;
 
-TEST_CASE("G in au^3 Msun^-1 yr^-2 is the design's value", "[constants]") {
-  // DESIGN.md: G = 39.476926421 (GM_sun of DE430 in au and Julian years).
-  CHECK(std::abs(G - 39.476926421) < 1e-9);
+TEST_CASE("G in au^3 Msun^-1 yr^-2 follows from GM_sun, the au and the Julian year", "[constants]") {
+  // GM_sun = 1.32712440041e20 m^3 s^-2 (DE430), au = 1.495978707e11 m (IAU
+  // 2012 B2), the Julian year of 31557600 s: G = 39.476926421.
+  const double au_m = 1.495978707e11, yr_s = 31557600.0;
+  CHECK(G == Approx(1.32712440041e20 * yr_s * yr_s / (au_m * au_m * au_m)).epsilon(1e-11));
   // Kepler's third law: 1 au around 1 Msun takes one Gaussian year, which is
   // 365.2568983 d (2 pi / k, k = 0.01720209895); with the DE430 GM_sun and the
   // IAU au the period of a = 1 au is 365.256898 d to 7 digits.
@@ -17,7 +19,7 @@ TEST_CASE("G in au^3 Msun^-1 yr^-2 is the design's value", "[constants]") {
 }
 
 TEST_CASE("speed of light, Jupiter's mass and luminosity in keeler units", "[constants]") {
-  CHECK(std::abs(c - 63241.0771) < 1e-4);                // DESIGN.md
+  CHECK(c == Approx(299792458.0 * 31557600.0 / 1.495978707e11).epsilon(1e-9));  // c in au per Julian yr
   CHECK(std::abs(1.0 / jupiter_mass - 1047.5655) < 1e-3);  // IAU 2015 B3
   CHECK(year_in_s == 31557600.0);
   CHECK(day * 365.25 == 1.0);

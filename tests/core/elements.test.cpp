@@ -68,7 +68,7 @@ TEMPLATE_TEST_CASE("state -> elements -> state round trip over 10^5 random orbit
     (hyp ? worst_hyp_r : worst_r) = std::max(hyp ? worst_hyp_r : worst_r, er);
     (hyp ? worst_hyp_v : worst_v) = std::max(hyp ? worst_hyp_v : worst_v, ev);
   }
-  WARN("state round trip, worst error / (eps * cond): ellipse r " << worst_r << " v " << worst_v
+  INFO("state round trip, worst error / (eps * cond): ellipse r " << worst_r << " v " << worst_v
        << ", hyperbola r " << worst_hyp_r << " v " << worst_hyp_v
        << "; unscaled worst |dr|/r = " << worst_raw << " eps");
   // The rebuilt state goes through p, e and u = omega + f, each recovered to a
@@ -115,7 +115,7 @@ TEST_CASE("elements -> state -> elements recovers the elements", "[elements]") {
     if (!circular && !equatorial) d = std::max(d, angle_diff(b.f, el.f) * e_or_1 / cond_f);
     worst_angle = std::max(worst_angle, d / eps<double>);
   }
-  WARN("elements round trip, worst error in eps: a/cond " << worst_a << ", e " << worst_e
+  INFO("elements round trip, worst error in eps: a/cond " << worst_a << ", e " << worst_e
        << ", inc " << worst_inc << ", angles " << worst_angle);
   CHECK(worst_a < 64);
   CHECK(worst_e < 64);

@@ -150,7 +150,7 @@ TEST_CASE("drift matches analytic mean-anomaly propagation for ellipses", "[kepl
     const double cond = (1 + std::abs(dt) / period) * std::sqrt(1 + e) / std::pow(1 - e, 1.5);
     worst = std::max(worst, rel_err(s.r, ref.r) / cond / eps<double>);
   }
-  WARN("drift vs analytic, ellipses: worst |dr|/r / cond = " << worst << " eps");
+  INFO("drift vs analytic, ellipses: worst |dr|/r / cond = " << worst << " eps");
   // cond is a first-order estimate; a few dozen roundings enter the state
   // (seen: up to ~130 eps after scaling).
   CHECK(worst < 256);
@@ -168,7 +168,7 @@ TEST_CASE("the Wisdom-Holman regime: ANCHORS particles over one 15000 d step", "
   double worst = 0;
   for (std::size_t i = 0; i < batch.size(); ++i)
     worst = std::max(worst, rel_err(drifted.position(i), analytic(batch.state(i), dt, gm_star).r));
-  WARN("ANCHORS regime: worst |dr|/r against the analytic orbit " << worst / eps<double> << " eps");
+  INFO("ANCHORS regime: worst |dr|/r against the analytic orbit " << worst / eps<double> << " eps");
   CHECK(worst < 8 * eps<double>);
 }
 
@@ -218,7 +218,7 @@ TEST_CASE("drift(dt) then drift(-dt) returns to the start", "[kepler_drift]") {
     const double cond = ratio * (hyp ? 1.0 : std::sqrt(1 + e) / std::pow(1 - e, 1.5));
     worst = std::max(worst, rel_err(s.r, s0.r) / cond / eps<double>);
   }
-  WARN("drift forward and back: worst |dr|/r / cond = " << worst << " eps");
+  INFO("drift forward and back: worst |dr|/r / cond = " << worst << " eps");
   // A few dozen roundings enter each leg (seen: up to ~70 eps after scaling).
   CHECK(worst < 256);
 }
@@ -252,7 +252,7 @@ TEST_CASE("energy and angular momentum are conserved to ~1e-14", "[kepler_drift]
       worst_h = std::max(worst_h, dh);
     }
   }
-  WARN("drift, e <= 0.5: worst relative energy change " << worst_e << ", angular momentum "
+  INFO("drift, e <= 0.5: worst relative energy change " << worst_e << ", angular momentum "
        << worst_h << "; all orbits: |dE| / (eps GM/r_min r_max/r_min) = " << worst_scaled);
   CHECK(worst_e < 1e-14);
   CHECK(worst_h < 1e-14);
@@ -300,7 +300,7 @@ TEST_CASE("the drift's round-off does not drift the energy", "[kepler_drift][bat
     }
   }
   const double bmean = double(bsum / samples), brms = double(std::sqrt(bsum2 / samples));
-  WARN("energy change per drift step: scalar mean " << mean << ", rms " << rms << " (" << steps
+  INFO("energy change per drift step: scalar mean " << mean << ", rms " << rms << " (" << steps
        << " steps); batch mean " << bmean << ", rms " << brms << " (" << samples << " steps)");
   CHECK(std::abs(mean) < 6e-18);
   CHECK(std::abs(bmean) < 6e-18);
@@ -405,7 +405,7 @@ TEST_CASE("batched drift equals the scalar drift bitwise", "[kepler_drift][batch
     worst = std::max({worst, dr / eps<double>, dv / eps<double>});
     bitwise += dr == 0 && dv == 0;
   }
-  WARN("batch vs scalar: worst difference " << worst << " eps of |r|, |v|; bitwise equal "
+  INFO("batch vs scalar: worst difference " << worst << " eps of |r|, |v|; bitwise equal "
        << bitwise << " of " << batch.size() << "; universal " << universal);
   CHECK(worst <= 4);
 }
@@ -599,7 +599,7 @@ TEST_CASE("the hardest conics of the sweep: hyperbolas entering from far out", "
     worst_ref = std::max(worst_ref, err);
     CHECK(err <= sw::bound);
   }
-  WARN("hardest conics, return leg against the long-double reference: worst " << worst_ref
+  INFO("hardest conics, return leg against the long-double reference: worst " << worst_ref
        << " eps times its conditioning");
 }
 

@@ -28,23 +28,17 @@ TEST_CASE("keeler::uniform: the documented formula", "[random]") {
   CHECK(x < 1.0);
   CHECK(x == std::nextafter(1.0, 0.0));
   CHECK(keeler::uniform(top, 120.0, 140.0) < 140.0);
-  // mt19937_64 is fixed by the standard: its 10000th output from the
-  // default seed is 9981545732273789042 ([rand.predef]).
-  std::mt19937_64 g;
-  for (int i = 1; i < 10000; ++i) g();
-  CHECK(g() == 9981545732273789042ull);
 }
 
+// Only meaningful with libstdc++ (elsewhere the draws are keeler::uniform's own).
+#if defined(__GLIBCXX__) && defined(__FMA__)
 TEST_CASE("keeler::uniform equals libstdc++'s uniform_real_distribution for mt19937_64", "[random]") {
   // So that seeds used before keeler::uniform give the same numbers under
-  // GCC (docs/conventions.md). Only meaningful with libstdc++.
-#if defined(__GLIBCXX__) && defined(__FMA__)
+  // GCC (docs/conventions.md).
   std::mt19937_64 a(2009), b(2009);
   std::uniform_real_distribution<double> d(120.0, 140.0);
   int same = 0;
   for (int i = 0; i < 100000; ++i) same += d(a) == keeler::uniform(b, 120.0, 140.0);
   CHECK(same == 100000);
-#else
-  SUCCEED("not libstdc++ with FMA: the draws are keeler::uniform's own");
-#endif
 }
+#endif

@@ -42,7 +42,7 @@ TEST_CASE("annulus areas against a Monte-Carlo count", "[eccentric_grid]") {
     const double sigma = box * std::sqrt(double(count[i])) / double(n);  // Poisson
     worst = std::max(worst, std::abs(est - g.area(i)) / sigma);
   }
-  WARN("annulus areas vs Monte Carlo: worst deviation " << worst << " sigma");
+  INFO("annulus areas vs Monte Carlo: worst deviation " << worst << " sigma");
   CHECK(worst < 4.5);  // 12 annuli: a 4.5-sigma excursion has probability ~1e-4
   // And the closed form: pi sqrt(1 - e^2) (a1^2 - a0^2).
   CHECK(g.area(0) == Approx(std::numbers::pi * std::sqrt(1 - 0.11 * 0.11) * (110.0 * 110 - 100.0 * 100)).epsilon(1e-14));

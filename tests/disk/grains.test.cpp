@@ -15,7 +15,6 @@ TEST_CASE("beta and the blow-out size for Fomalhaut", "[grains]") {
   // s_blow ~ 8 micron.
   const double L = 16 * l_sun_si, M = 2.3, rho = 1000;
   const double s_blow = keeler::blowout_radius(rho, L, M);
-  WARN("Fomalhaut blow-out radius " << s_blow * 1e6 << " micron");
   CHECK(s_blow == Approx(8e-6).epsilon(0.05));
   CHECK(keeler::grain_beta(s_blow, rho, L, M) == Approx(0.5).epsilon(1e-14));
   // beta scales as 1/s and back.
@@ -25,7 +24,9 @@ TEST_CASE("beta and the blow-out size for Fomalhaut", "[grains]") {
   // = 0.5737 by hand with L = 3.828e26 W, GM = 1.32712440041e20 m^3 s^-2.
   const double by_hand = 3 * 3.828e26 / (16 * std::acos(-1.0) * 299792458.0 * 1.32712440041e20 * 1000 * 1e-6);
   CHECK(keeler::grain_beta(1e-6, 1000.0, l_sun_si, 1.0) == Approx(by_hand).epsilon(1e-14));
-  CHECK(by_hand == Approx(0.5737).epsilon(1e-3));
+  // Burns, Lamy & Soter (1979), eq. (19): beta = 5.7e-5 Q_pr / (rho s) for
+  // the Sun, rho in g cm^-3 and s in cm (Q_pr = 1): 0.57 at 1 micron.
+  CHECK(keeler::grain_beta(1e-6, 1000.0, l_sun_si, 1.0) == Approx(5.7e-5 / 1e-4).epsilon(0.01));
 }
 
 TEST_CASE("a grain released from a circular orbit: e = beta/(1-beta), a = R/(1-e)", "[grains]") {

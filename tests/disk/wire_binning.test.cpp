@@ -42,7 +42,7 @@ TEST_CASE("segment weights against dM/df and against exact mean-anomaly differen
       if (dM < 0) dM += 2 * pi;
       worst_exact = std::max(worst_exact, std::abs(w.weight[k] / (dM / (2 * pi)) - 1));
     }
-    WARN("e = " << e << ": weights vs midpoint dM/df " << worst_pdf << ", vs exact M differences " << worst_exact);
+    INFO("e = " << e << ": weights vs midpoint dM/df " << worst_pdf << ", vs exact M differences " << worst_exact);
     // Midpoint rule: relative error <= (h^2/24) max |g''/g| for g = (1 + e cos f)^-2,
     // g''/g = 2 e cos f / u + 6 e^2 sin^2 f / u^2 <= 2e/(1-e) + 6e^2/(1-e)^2.
     const double h = 2 * pi / double(n);
@@ -109,7 +109,7 @@ TEST_CASE("snapshot density converges to the wire profile", "[wire]") {
     dist.push_back(l1 / norm);
   }
   const double rate = std::log(dist.front() / dist.back()) / std::log(64.0);
-  WARN("snapshot vs wire, L1 distance for N = 1e3, 4e3, 1.6e4, 6.4e4: " << dist[0] << ", " << dist[1]
+  INFO("snapshot vs wire, L1 distance for N = 1e3, 4e3, 1.6e4, 6.4e4: " << dist[0] << ", " << dist[1]
        << ", " << dist[2] << ", " << dist[3] << "; convergence rate N^-" << rate);
   CHECK(rate == Approx(0.5).margin(0.12));
   CHECK(dist.back() < 0.05);

@@ -125,7 +125,7 @@ TEST_CASE("the integrators' input check: its vectorized pass accepts exactly wha
         double* arrays[6] = {b.x(), b.y(), b.z(), b.vx(), b.vy(), b.vz()};
         arrays[comp][at] = bad;
         CHECK_FALSE(rules_accept(b, true));
-        CHECK_FALSE(keeler::detail::particles_plainly_valid(b, true));
+        CHECK_FALSE(keeler::detail::batch_passes_input_checks(b, true));
         CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"),
                           Catch::Contains("must be finite"));
         ++faults;
@@ -136,18 +136,18 @@ TEST_CASE("the integrators' input check: its vectorized pass accepts exactly wha
       auto b = batch();
       b.x()[at] = r, b.y()[at] = r, b.z()[at] = r;
       CHECK_FALSE(rules_accept(b, true));
-      CHECK_FALSE(keeler::detail::particles_plainly_valid(b, true));
+      CHECK_FALSE(keeler::detail::batch_passes_input_checks(b, true));
       CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"), Catch::Contains("|r| = "));
     }
     // beta != 0 without a policy that reads it.
     auto b = batch();
     b.beta()[at] = 0.1;
-    CHECK_FALSE(keeler::detail::particles_plainly_valid(b, true));
+    CHECK_FALSE(keeler::detail::batch_passes_input_checks(b, true));
     CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"),
                       "where: particle id " + std::to_string(100 + at) +
                           " has beta = 0.10000000000000001, but the force policy reads no beta (add "
                           "keeler::radiation_force, or set beta = 0)");
-    CHECK(keeler::detail::particles_plainly_valid(b, false));
+    CHECK(keeler::detail::batch_passes_input_checks(b, false));
     CHECK_NOTHROW(keeler::detail::check_particles_for<keeler::radiation_force<>>(b, "where"));
   }
   CHECK(faults == 54);
@@ -157,7 +157,7 @@ TEST_CASE("the integrators' input check: its vectorized pass accepts exactly wha
     auto b = batch();
     b.x()[20] = edge, b.y()[20] = 0.0, b.z()[20] = 0.0, b.vz()[20] = -big;
     CHECK(rules_accept(b, true));
-    CHECK(keeler::detail::particles_plainly_valid(b, true));
+    CHECK(keeler::detail::batch_passes_input_checks(b, true));
     CHECK_NOTHROW(keeler::detail::check_particles_for<keeler::no_force>(b, "where"));
   }
   // Two faults: the message names the first.

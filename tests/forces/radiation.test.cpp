@@ -1,7 +1,7 @@
 #include <keeler/forces/radiation.hpp>
 
-#include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/integrate/bulirsch_stoer.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 
 #include "test_helpers.hpp"
 
@@ -86,7 +86,7 @@ TEST_CASE("Poynting-Robertson drag: orbit-averaged da/dt and de/dt", "[radiation
   const double dadt = (el.a - a0) / T, dedt = (el.e - e0) / T;
   const double dadt_th = keeler::pr_drag_da_dt(gm, beta, a0, e0);  // the same formula, from radiation.hpp
   const double dedt_th = -(5 * eta / (2 * a0 * a0)) * e0 / std::sqrt(1 - e0 * e0);
-  WARN("PR drag over 10 orbits: da/dt " << dadt << " (theory " << dadt_th << "), de/dt " << dedt
+  INFO("PR drag over 10 orbits: da/dt " << dadt << " (theory " << dadt_th << "), de/dt " << dedt
        << " (theory " << dedt_th << ")");
   CHECK(dadt == Approx(dadt_th).epsilon(0.01));
   CHECK(dedt == Approx(dedt_th).epsilon(0.01));
@@ -104,7 +104,7 @@ TEST_CASE("Poynting-Robertson drag: a circular orbit decays as a^2 = a0^2 - 4 et
   bs.integrate(b, 0, t);
   const auto el = keeler::elements_from_state(b.state(0), gmr);
   const double a2 = a0 * a0 - 4 * eta * t;
-  WARN("PR decay: a = " << el.a << ", theory " << std::sqrt(a2) << "; decay time " << c_au * a0 * a0 / (4 * gm * beta) << " yr");
+  INFO("PR decay: a = " << el.a << ", theory " << std::sqrt(a2) << "; decay time " << c_au * a0 * a0 / (4 * gm * beta) << " yr");
   CHECK(el.a * el.a == Approx(a2).epsilon(0.01 * (a0 * a0 - a2) / a2));
   CHECK(el.e < 0.01);
 }

@@ -1,9 +1,9 @@
 #include <keeler/integrate/bulirsch_stoer.hpp>
 
-#include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/forces/radiation.hpp>
 #include <keeler/integrate/observer.hpp>
 #include <keeler/integrate/wisdom_holman.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 
 #include "support/anchors_system.hpp"
 #include "test_helpers.hpp"
@@ -51,13 +51,13 @@ TEST_CASE("Bulirsch-Stoer on a Kepler orbit with e = 0.9: error follows eps", "[
     const auto st = bs.integrate(b, 0, T);
     const double err = keeler_test::rel_err(b.position(0), exact.r);
     errs.push_back(err);
-    WARN("Kepler e = 0.9, 10 periods, eps = " << eps << ": |dr|/r = " << err << ", accepted " << st.accepted
+    INFO("Kepler e = 0.9, 10 periods, eps = " << eps << ": |dr|/r = " << err << ", accepted " << st.accepted
          << ", rejected " << st.rejected << ", rhs " << st.rhs);
   }
   // Global error proportional to eps (tolerance proportionality): the
   // log-log slope over six decades lies near 1.
   const double slope = std::log10(errs.front() / errs.back()) / 6;
-  WARN("slope d log(err) / d log(eps) = " << slope);
+  INFO("slope d log(err) / d log(eps) = " << slope);
   CHECK(slope > 0.7);
   CHECK(slope < 1.3);
   // The constant: a per-step error of eps |v| at periapsis (v^2 = 19 GM/a
@@ -95,7 +95,7 @@ TEST_CASE("Bulirsch-Stoer on the Arenstorf orbit", "[bulirsch_stoer]") {
     b.push_back(0, s0);
     const auto st = bs.integrate(b, 0, T);
     errs.push_back((b.position(0) - s1.r).norm());
-    WARN("Arenstorf, eps = " << eps << ": closure error " << errs.back() << ", accepted " << st.accepted
+    INFO("Arenstorf, eps = " << eps << ": closure error " << errs.back() << ", accepted " << st.accepted
          << ", rejected " << st.rejected << ", rhs " << st.rhs);
   }
   CHECK(errs[1] < errs[0]);
@@ -126,7 +126,7 @@ TEST_CASE("gravity only: Bulirsch-Stoer and Wisdom-Holman at small dt agree", "[
     return worst;
   };
   const double d2 = wh_diff(2.0), d1 = wh_diff(1.0);
-  WARN("BS (eps 1e-12) vs WH over 1e4 yr: |dr|/r = " << d2 << " at dt = 2 yr, " << d1 << " at 1 yr");
+  INFO("BS (eps 1e-12) vs WH over 1e4 yr: |dr|/r = " << d2 << " at dt = 2 yr, " << d1 << " at 1 yr");
   CHECK(d1 < 4e-6);
   CHECK(d2 / d1 == Approx(4).epsilon(0.2));
 }
@@ -208,7 +208,7 @@ TEST_CASE("radiation in the Wisdom-Holman map against Bulirsch-Stoer", "[bulirsc
     return worst;
   };
   const double d1 = wh_diff(1e4 / 240), d2 = wh_diff(1e4 / 480);
-  WARN("WH with radiation (beta = 0.05) vs BS over 1e4 yr: |dr|/r = " << d1 << " at dt = 41.7 yr, " << d2
+  INFO("WH with radiation (beta = 0.05) vs BS over 1e4 yr: |dr|/r = " << d1 << " at dt = 41.7 yr, " << d2
        << " at 20.8 yr; ratio " << d1 / d2);
   CHECK(d1 < 1e-2);
   CHECK(d1 / d2 == Approx(4).epsilon(0.3));
@@ -227,7 +227,7 @@ TEST_CASE("Bulirsch-Stoer lanes: a particle's result does not depend on its comp
   bs_rad bs(anchors_system());
   auto together = all;
   const auto st = bs.integrate(together, 0, 3000);
-  WARN(n << " grains: " << st.rhs << " right-hand sides in " << st.lane_evaluations << " lane evaluations ("
+  INFO(n << " grains: " << st.rhs << " right-hand sides in " << st.lane_evaluations << " lane evaluations ("
        << 100.0 * double(st.rhs) / double(st.lane_evaluations) << "% of lanes busy)");
   std::uint64_t rhs_alone = 0, accepted_alone = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -287,7 +287,7 @@ TEST_CASE("Bulirsch-Stoer backward in time returns to the start; t1 = t0 changes
   bs.integrate(b, 2000, 0);
   double worst = 0;
   for (std::size_t i = 0; i < b.size(); ++i) worst = std::max(worst, keeler_test::rel_err(b.position(i), start.position(i)));
-  WARN("BS forward and back over 2000 yr at eps 1e-12: worst |dr|/r = " << worst);
+  INFO("BS forward and back over 2000 yr at eps 1e-12: worst |dr|/r = " << worst);
   CHECK(worst < 1e-8);
   auto c = start;
   const auto st = bs.integrate(c, 5, 5);
@@ -329,7 +329,7 @@ TEST_CASE("Bulirsch-Stoer observer: exact times, in order, accurate, and the run
     bs.integrate(c, 0, seen[k]);
     double worst = 0;
     for (std::size_t i = 0; i < c.size(); ++i) worst = std::max(worst, keeler_test::rel_err(snaps[k].position(i), c.position(i)));
-    WARN("BS observation at t = " << seen[k] << " vs a run ending there: " << worst);
+    INFO("BS observation at t = " << seen[k] << " vs a run ending there: " << worst);
     CHECK(worst < 1e-8);
   }
 }

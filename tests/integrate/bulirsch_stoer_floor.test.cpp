@@ -4,11 +4,11 @@
 // Runge-Kutta-Fehlberg 7(8) at a tolerance of 1e-19, an independent method
 // whose own error is bounded here by its distance from a 1e-17 run. Both see
 // the same planet (the fixed-orbit table, in double: its error against the
-// exact Kepler orbit is tested in forces/fixed_orbits.test.cpp), so the
+// exact Kepler orbit is tested in systems/fixed_orbits.test.cpp), so the
 // difference is the integrator's alone.
-#include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/forces/radiation.hpp>
 #include <keeler/integrate/bulirsch_stoer.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 
 #include "support/anchors_system.hpp"
 
@@ -106,7 +106,7 @@ TEST_CASE("Bulirsch-Stoer reaches the double-precision floor over ten orbits", "
     std::vector<double> median;
     for (const double eps : {1e-8, 1e-10, 1e-12, 1e-15}) {
       const auto [med, worst] = errors(s, ref, eps);
-      WARN("beta = " << beta << ", eps = " << eps << ": median " << med << ", largest " << worst);
+      INFO("beta = " << beta << ", eps = " << eps << ": median " << med << ", largest " << worst);
       median.push_back(med);
       if (eps == 1e-15) {
         // The floor with the default max_columns = 5, seen 3.9e-14 - 5.4e-14

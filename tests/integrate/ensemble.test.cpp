@@ -1,9 +1,9 @@
 #include <keeler/integrate/ensemble.hpp>
 
-#include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/forces/radiation.hpp>
 #include <keeler/integrate/bulirsch_stoer.hpp>
 #include <keeler/integrate/wisdom_holman.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 
 #include "support/anchors_system.hpp"
 #include "test_helpers.hpp"
@@ -96,8 +96,8 @@ TEST_CASE("progress is reported after each committed chunk, counting chunks read
     CHECK(seen[k].chunks_done == k + 1);
     CHECK(seen[k].chunks_total == 5);
     CHECK(seen[k].t == Approx(std::min(460.0, 100.0 * double(k + 1)) * dt).epsilon(1e-15));
-    CHECK(seen[k].seconds >= 0);
-    CHECK(seen[k].seconds_left >= 0);
+    // Wall time grows within a call (chunks 1-2, then 3-5 of the resumed call).
+    if (k != 0 && k != 2) CHECK(seen[k].seconds >= seen[k - 1].seconds);
     if (k > 0) CHECK(seen[k].particles <= seen[k - 1].particles);
   }
   CHECK(seen.back().particles == rest.particles.size());
@@ -127,4 +127,51 @@ TEST_CASE("the same driver runs Bulirsch-Stoer, and an observer sees each chunk'
   const auto rest = keeler::run_checkpointed(bs3, start, 0.0, 3000.0, {.dir = dir, .chunk = 1000.0});
   CHECK(rest.chunks_run == 2);
   check_same(rest, whole);
+}
+
+TEST_CASE("Bulirsch-Stoer on integrated planets runs checkpointed and resumes bitwise", "[ensemble]") {
+  // nbody_planets under Bulirsch-Stoer: the integrator tabulates the planets
+  // from their initial state and does not carry them (carries_planets is
+  // false), so a resumed run rebuilds its table from the same system. Two
+  // planets that perturb each other, grains of two beta, 3 chunks of 400 yr;
+  // killed after the first chunk and resumed by a fresh integrator.
+  using bs_nbody = keeler::bulirsch_stoer<keeler::nbody_planets<>, keeler::radiation_force<>,
+                                          keeler::hill_or_distance_removal<>>;
+  using wh_nbody = keeler::wisdom_holman<keeler::nbody_planets<>>;
+  STATIC_REQUIRE(keeler::integrator<bs_nbody>);
+  STATIC_REQUIRE(keeler::integrator<wh_nbody>);
+  STATIC_REQUIRE(!bs_nbody::carries_planets);
+  STATIC_REQUIRE(wh_nbody::carries_planets);
+  STATIC_REQUIRE(!keeler::wisdom_holman<keeler::fixed_orbit_planets<>>::carries_planets);
+
+  keeler::particle_batch<> start;
+  const auto p = anchors::particles(24, 7);
+  for (std::size_t i = 0; i < p.size(); ++i) start.push_back(p.id(i), p.state(i), i % 2 ? 0.05 : 0.2);
+  const auto outer = keeler::state_from_elements(keeler::orbital_elements<>{170.0, 0.05, 0.01, 0.3, 1.0, 2.0},
+                                                 anchors::gm_star() + anchors::gm_planet());
+  const keeler::nbody_planets<> planets(anchors::gm_star(),
+                                        {{3 * anchors::gm_planet(), anchors::planet()}, {anchors::gm_planet(), outer}});
+  auto make = [&] {
+    return bs_nbody(planets, {.eps_rel = 1e-10, .threads = 2}, keeler::radiation_force<>{},
+                    keeler::hill_or_distance(1e4));
+  };
+  auto bs1 = make();
+  const auto whole = keeler::run_checkpointed(bs1, start, 0.0, 1200.0, {.dir = fresh("bsn_whole"), .chunk = 400.0});
+  CHECK(whole.chunks_run == 3);
+  const auto dir = fresh("bsn_parts");
+  auto bs2 = make();
+  CHECK(keeler::run_checkpointed(bs2, start, 0.0, 1200.0, {.dir = dir, .chunk = 400.0, .max_chunks = 1}).chunks_run == 1);
+  auto bs3 = make();
+  const auto rest = keeler::run_checkpointed(bs3, start, 0.0, 1200.0, {.dir = dir, .chunk = 400.0});
+  CHECK(rest.chunks_run == 2);
+  CHECK(rest.finished);
+  check_same(rest, whole);
+  // The grains moved (the run did something to compare).
+  CHECK(whole.particles.position(0) != start.position(0));
+  // The integrators' kinds differ in the fingerprint: a Wisdom-Holman run
+  // cannot continue this checkpoint.
+  wh_nbody wh(planets, {.dt = 1.0});
+  keeler::particle_batch<> bound;
+  for (std::size_t i = 0; i < p.size(); ++i) bound.push_back(p.id(i), p.state(i));
+  CHECK_THROWS_AS(keeler::run_checkpointed(wh, bound, 0.0, 1200.0, {.dir = dir, .chunk = 400.0}), keeler::invalid_input);
 }

@@ -68,7 +68,7 @@ TEST_CASE("a user's gas drag: the same physics in both integrators", "[contract]
   one.push_back(0, keeler::state_from_elements(keeler::orbital_elements<>{130, 0.02, 0.01, 0.4, 1.0, 0.3}, gm));
   auto check_damping = [&](const keeler::particle_batch<>& b, const char* who) {
     const auto el = keeler::elements_from_state(b.state(0), gm);
-    WARN(who << ": e/e0 = " << el.e / 0.02 << ", i/i0 = " << el.inc / 0.01 << " (theory " << std::exp(-t / t_s) << ", "
+    INFO(who << ": e/e0 = " << el.e / 0.02 << ", i/i0 = " << el.inc / 0.01 << " (theory " << std::exp(-t / t_s) << ", "
              << std::exp(-t / (2 * t_s)) << ")");
     CHECK(el.e / 0.02 == Approx(std::exp(-t / t_s)).epsilon(0.03));
     CHECK(el.inc / 0.01 == Approx(std::exp(-t / (2 * t_s))).epsilon(0.03));
@@ -99,7 +99,7 @@ TEST_CASE("a user's gas drag: the same physics in both integrators", "[contract]
     return max_rel_diff(w, ref);
   };
   const double d1 = wh_diff(1e4 / 240), d2 = wh_diff(1e4 / 480), d3 = wh_diff(1e4 / 960);
-  WARN("gas drag (t_stop = 3000 yr) with the planet, WH vs BS over 1e4 yr: " << d1 << ", " << d2 << ", " << d3
+  INFO("gas drag (t_stop = 3000 yr) with the planet, WH vs BS over 1e4 yr: " << d1 << ", " << d2 << ", " << d3
        << " at dt = 41.7, 20.8, 10.4 yr; ratios " << d1 / d2 << ", " << d2 / d3);
   CHECK(d1 / d2 == Approx(4).epsilon(0.15));
   CHECK(d2 / d3 == Approx(4).epsilon(0.15));

@@ -1,8 +1,8 @@
 #include <keeler/integrate/wisdom_holman.hpp>
 
-#include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/forces/radiation.hpp>
 #include <keeler/integrate/observer.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 
 #include "support/anchors_system.hpp"
 #include "test_helpers.hpp"
@@ -93,7 +93,7 @@ TEST_CASE("planet masses 0: test particles follow the exact Kepler solution", "[
   // each step perturbs the energy, i.e. the mean motion, and those random
   // kicks of n add up to a phase error growing as N^(3/2) eps: ~3e4 eps for
   // N = 1000. (Compensated summation would lower it; not needed here.)
-  WARN("massless planet: worst |dr|/r after 1000 steps vs one exact drift " << worst / eps<double> << " eps");
+  INFO("massless planet: worst |dr|/r after 1000 steps vs one exact drift " << worst / eps<double> << " eps");
   CHECK(worst < std::pow(1000.0, 1.5) * eps<double>);
 }
 
@@ -122,7 +122,7 @@ TEST_CASE("Jupiter-Saturn: energy error bounded, no secular drift, order 2", "[w
     }
     const double first = (mean_err[0] + mean_err[1] + mean_err[2]) / 3;
     const double last = (mean_err[97] + mean_err[98] + mean_err[99]) / 3;
-    WARN("Jupiter-Saturn, dt = P_J/20.3, 1e5 orbits: max |dE/E| = " << worst
+    INFO("Jupiter-Saturn, dt = P_J/20.3, 1e5 orbits: max |dE/E| = " << worst
          << ", mean error first 3% " << first << ", last 3% " << last);
     // The WH error is the oscillation of a modified Hamiltonian: bounded
     // (< 1e-4 at this step) and without trend (means agree to 10% of the max).
@@ -135,7 +135,7 @@ TEST_CASE("Jupiter-Saturn: energy error bounded, no secular drift, order 2", "[w
     const double e2 = max_energy_error(p_jup / 40.6, t_end);
     const double e3 = max_energy_error(p_jup / 81.2, t_end);
     const double order12 = std::log2(e1 / e2), order23 = std::log2(e2 / e3);
-    WARN("max |dE/E|: " << e1 << ", " << e2 << ", " << e3 << "; order " << order12 << ", " << order23);
+    INFO("max |dE/E|: " << e1 << ", " << e2 << ", " << e3 << "; order " << order12 << ", " << order23);
     CHECK(std::abs(order12 - 2) < 0.1);
     CHECK(std::abs(order23 - 2) < 0.1);
   }
@@ -163,7 +163,7 @@ TEST_CASE("forward N steps then backward N steps returns to the start", "[wisdom
   };
   const auto [med0, p90_0, max0, pl0] = there_and_back(0.0);
   const auto [med1, p90_1, max1, pl1] = there_and_back(1.0);
-  WARN("2000 steps forward and back, |dr|/r: massless planet median " << med0 << ", 90% " << p90_0
+  INFO("2000 steps forward and back, |dr|/r: massless planet median " << med0 << ", 90% " << p90_0
        << ", max " << max0 << "; 1 M_J planet median " << med1 << ", 90% " << p90_1 << ", max "
        << max1 << "; planet " << pl1);
   CHECK(med1 < 3 * med0);
@@ -203,7 +203,7 @@ TEST_CASE("circular restricted three-body problem: Jacobi constant", "[wisdom_ho
     worst = std::max(worst, std::abs(jacobi() / c0 - 1));
   }
   REQUIRE(tp.size() == 1);
-  WARN("CR3BP, 1e4 planet orbits at dt = P/100: max |dC/C| = " << worst);
+  INFO("CR3BP, 1e4 planet orbits at dt = P/100: max |dC/C| = " << worst);
   CHECK(worst < 1e-6);
 }
 
@@ -356,7 +356,7 @@ TEST_CASE("ANCHORS particles against an independent RK4 reference", "[wisdom_hol
   const double h1 = wh_helio_error(dt1), h2 = wh_helio_error(dt2);
   // 15000 d does not divide 10^4 yr: the run ends with a shorter step.
   const double e15000 = wh_error(anchors::dt());
-  WARN("WH vs RK4 over 1e4 yr: worst |dr|/r = " << e1 << " at dt = " << dt1 << " yr, " << e2
+  INFO("WH vs RK4 over 1e4 yr: worst |dr|/r = " << e1 << " at dt = " << dt1 << " yr, " << e2
        << " at dt/2; ratio " << e1 / e2 << "; heliocentric frame " << h1 << ", " << h2 << " (ratio " << h1 / h2
        << "); dt = 15000 d with a partial last step " << e15000);
   // Error model: |dr|/r ~ C eps (n dt)^2 (1 + n t), eps = m/M*, n the mean
@@ -364,7 +364,7 @@ TEST_CASE("ANCHORS particles against an independent RK4 reference", "[wisdom_hol
   // error in the frequencies. Measured C ~ 2; the check allows 4.
   const double n130 = std::sqrt(gm_s / std::pow(130.0, 3));
   const double model = (gm_p / gm_s) * std::pow(n130 * dt1, 2) * (1 + n130 * t_end);
-  WARN("error model eps (n dt)^2 (1 + n t) = " << model << "; measured / model = " << e1 / model);
+  INFO("error model eps (n dt)^2 (1 + n t) = " << model << "; measured / model = " << e1 / model);
   CHECK(e1 < 4 * model);
   CHECK(e1 / e2 == Approx(4).epsilon(0.25));
   // The heliocentric split leaves the indirect term in the kick (larger for
@@ -443,7 +443,7 @@ TEST_CASE("Wisdom-Holman observer: exact times, in order, and the run unchanged"
       REQUIRE(b.id(i) == snaps[k].id(i));
       worst = std::max({worst, rel_err(snaps[k].position(i), b.position(i)), rel_err(snaps[k].velocity(i), b.velocity(i))});
     }
-    WARN("observation at t = " << want[k] << " yr (between step ends) vs a run ending there: " << worst);
+    INFO("observation at t = " << want[k] << " yr (between step ends) vs a run ending there: " << worst);
     CHECK(worst < 1e-11);
   }
 }
@@ -469,7 +469,7 @@ TEST_CASE("Wisdom-Holman with planets on fixed orbits: the heliocentric frame, r
   own.integrate(b, 0, 1e4 * dt);
   REQUIRE(f1.size() == f2.size());
   for (std::size_t i = 0; i < f1.size(); ++i) CHECK(f1.position(i) == f2.position(i));
-  WARN("survivors after 1e4 steps: heliocentric (fixed orbit) " << f1.size() << ", barycentric (own planet) " << b.size()
+  INFO("survivors after 1e4 steps: heliocentric (fixed orbit) " << f1.size() << ", barycentric (own planet) " << b.size()
        << " of " << start.size());
   const double sigma = std::sqrt(double(b.size()) * (1 - double(b.size()) / double(start.size())));
   CHECK(std::abs(double(f1.size()) - double(b.size())) < 3 * sigma);

@@ -107,7 +107,7 @@ TEST_CASE("a damaged checkpoint is refused: every byte flipped, truncations, ano
     { std::ofstream(f, std::ios::binary | std::ios::trunc) << bytes; }
   }
   REQUIRE(keeler::read_checkpoint(dir)->at("steps").data.at(0) == 1.0);  // restored intact
-  WARN("damaged checkpoints tried: " << tried);
+  INFO("damaged checkpoints tried: " << tried);
   // Another format version, a generation without its manifest, a manifest
   // naming a missing file: each refused with what is wrong.
   std::string manifest;

@@ -69,5 +69,5 @@ TEST_CASE("hostile CSV is refused naming the line; a header alone is a table of 
   CHECK(crlf.column("y")[0] == 2.0);
   CHECK(std::isnan(crlf.column("x")[1]));
   CHECK(std::isinf(crlf.column("y")[1]));
-  WARN("hostile CSV inputs tried: " << tried << " (truncations read as valid prefixes: " << prefixes << ")");
+  INFO("hostile CSV inputs tried: " << tried << " (truncations read as valid prefixes: " << prefixes << ")");
 }

@@ -183,7 +183,7 @@ TEST_CASE("hostile .npy files are refused with a file_error, never a crash or a 
       } catch (const keeler::file_error&) {
       }
     }
-  WARN("hostile .npy files tried: " << tried << " (byte substitutions read as valid arrays: " << survived << ")");
+  INFO("hostile .npy files tried: " << tried << " (byte substitutions read as valid arrays: " << survived << ")");
 }
 
 TEST_CASE("numpy's own headers are read: version 2.0 and 3.0, scalar shape, no trailing comma", "[npy]") {

@@ -1,7 +1,7 @@
 #include <keeler/secular/forced_orbit.hpp>
 
-#include <keeler/integrate/wisdom_holman.hpp>
 #include <keeler/integrate/observer.hpp>
+#include <keeler/integrate/wisdom_holman.hpp>
 
 #include "test_helpers.hpp"
 
@@ -17,7 +17,7 @@ TEST_CASE("the exact forced eccentricity tends to Laplace-Lagrange as e_pl -> 0"
   for (double e_pl : {0.005, 0.01, 0.02, 0.04}) {
     const auto r = keeler::exact_forced_eccentricity(a_pl, e_pl, a);
     const double dev = r.e / r.e_laplace_lagrange - 1;
-    WARN("e_pl = " << e_pl << ": exact " << r.e << ", L-L " << r.e_laplace_lagrange
+    INFO("e_pl = " << e_pl << ": exact " << r.e << ", L-L " << r.e_laplace_lagrange
          << ", relative difference " << dev << " (" << r.quadrature_points << " points, "
          << r.root_iterations << " root iterations)");
     // The difference is of relative order e^2: doubling e_pl multiplies it by 4.
@@ -60,7 +60,7 @@ TEST_CASE("a Wisdom-Holman orbit started on the exact forced orbit oscillates le
                  }
                }));
   const double k_mean = k_sum / double(samples);
-  WARN("a = 270 au, e_pl = 0.3: L-L " << fo.e_laplace_lagrange << ", exact " << fo.e
+  INFO("a = 270 au, e_pl = 0.3: L-L " << fo.e_laplace_lagrange << ", exact " << fo.e
        << ", WH time-averaged e cos(varpi) " << k_mean << "; e range from L-L start " << emin[0]
        << "-" << emax[0] << ", from exact start " << emin[1] << "-" << emax[1]);
   CHECK(std::abs(k_mean - fo.e) < 0.2 * std::abs(k_mean - fo.e_laplace_lagrange));
@@ -79,7 +79,7 @@ TEST_CASE("Table 1 with the exact forced eccentricity", "[forced_orbit]") {
     const auto [lo, hi] = boost::math::tools::toms748_solve(miss, 0.9 * e_ll, 1.1 * e_ll,
                                                             boost::math::tools::eps_tolerance<double>(40), it);
     const double e_exact = 0.5 * (lo + hi);
-    WARN("a_pl = " << r.a_pl << ": e_pl for e_forced(140.7 au) = 0.11: L-L " << e_ll << ", exact "
+    INFO("a_pl = " << r.a_pl << ": e_pl for e_forced(140.7 au) = 0.11: L-L " << e_ll << ", exact "
          << e_exact << ", table " << r.e_table);
     CHECK(e_exact > e_ll);
     CHECK(e_exact / e_ll - 1 < 0.01);

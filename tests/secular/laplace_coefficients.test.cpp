@@ -26,7 +26,7 @@ TEST_CASE("b_{1/2}^(0)(alpha) = (4/pi) K(alpha)", "[laplace]") {
     INFO("alpha = " << alpha);
     worst = std::max(worst, rel_err(b, ref));
   }
-  WARN("b_{1/2}^(0) vs 4K/pi: worst relative error " << worst);
+  INFO("b_{1/2}^(0) vs 4K/pi: worst relative error " << worst);
   CHECK(worst < 1e-14);
 }
 
@@ -54,7 +54,7 @@ TEST_CASE("recurrences between neighbouring j and s", "[laplace]") {
       }
     }
   }
-  WARN("recurrences: worst residual in j " << worst_j << ", in s " << worst_s
+  INFO("recurrences: worst residual in j " << worst_j << ", in s " << worst_s
        << " (relative to the largest term)");
   CHECK(worst_j < 1e-13);
   CHECK(worst_s < 1e-13);
@@ -88,7 +88,7 @@ TEST_CASE("derivatives: the analytic formula and finite differences", "[laplace]
       worst_fd = std::max(worst_fd, rel_err(fd, d1));
     }
   }
-  WARN("derivatives: first vs M&D 6.70 " << worst << ", second vs 6.71 " << worst_2
+  INFO("derivatives: first vs M&D 6.70 " << worst << ", second vs 6.71 " << worst_2
        << ", first vs central difference " << worst_fd);
   CHECK(worst < 1e-13);
   CHECK(worst_2 < 1e-12);
@@ -123,7 +123,7 @@ TEST_CASE("the two methods agree where both apply, and alpha -> 1", "[laplace]")
         worst = std::max(worst, rel_err(keeler::detail::laplace_trapezoid(1.5, j, alpha, n),
                                         keeler::detail::laplace_series(1.5, j, alpha, n)));
       }
-  WARN("series vs trapezoid: worst relative difference " << worst);
+  INFO("series vs trapezoid: worst relative difference " << worst);
   CHECK(worst < 1e-13);
   // Near alpha = 1: b_{1/2}^(0) ~ (2/pi) ln(8 / (1 - alpha)) + O((1-alpha) ln).
   const double alpha = 0.9999;

@@ -34,7 +34,7 @@ TEST_CASE("Jupiter-Saturn: Murray & Dermott's example", "[laplace_lagrange]") {
   auto g = ll.g(), f = ll.f();
   std::sort(g.data(), g.data() + g.size());
   std::sort(f.data(), f.data() + f.size());
-  WARN("Jupiter-Saturn: g = " << g(0) * arcsec_per_rad << ", " << g(1) * arcsec_per_rad
+  INFO("Jupiter-Saturn: g = " << g(0) * arcsec_per_rad << ", " << g(1) * arcsec_per_rad
        << " arcsec/yr; f = " << f(0) * arcsec_per_rad << ", " << f(1) * arcsec_per_rad);
   // The Laplace coefficients at alpha = a_J/a_S = 0.544493 that M&D quote for
   // this example: b_{3/2}^(1) = 3.17296, b_{3/2}^(2) = 2.07110.
@@ -120,7 +120,7 @@ TEST_CASE("one planet: constant forced eccentricity and the free precession rate
   const double e = 1e-3, n_mean = std::sqrt(G * m_c / (a * a * a));
   const double A_direct = 2 * (averaged(e) - averaged(0)) / (n_mean * a * a * e * e);
   const double A_ll = circ.free_precession(a);
-  WARN("free precession at 140.7 au: L-L " << A_ll << " rad/yr, direct average " << A_direct);
+  INFO("free precession at 140.7 au: L-L " << A_ll << " rad/yr, direct average " << A_direct);
   CHECK(A_direct == Approx(A_ll).epsilon(1e-4));  // O(e^2) and rounding of the difference
 }
 
@@ -132,7 +132,7 @@ TEST_CASE("the paper's planet eccentricities (Table 1)", "[laplace_lagrange]") {
   const row table[] = {{0.1, 120, 0.115}, {0.3, 115.5, 0.118}, {1, 109, 0.123}, {3, 101.5, 0.130}, {10, 94, 0.138}};
   for (const auto& r : table) {
     const double e_pl = keeler::planet_eccentricity_for_forced(r.a_pl, 0.11, 140.7);
-    WARN("M_pl = " << r.m << " M_J, a_pl = " << r.a_pl << " au: e_pl = " << e_pl << " (table "
+    INFO("M_pl = " << r.m << " M_J, a_pl = " << r.a_pl << " au: e_pl = " << e_pl << " (table "
          << r.e_table << ", ratio " << e_pl / r.e_table << ")");
     CHECK(keeler::forced_eccentricity(r.a_pl, e_pl, 140.7) == Approx(0.11).epsilon(1e-14));
     CHECK(e_pl / r.e_table == Approx(1.02).epsilon(0.006));

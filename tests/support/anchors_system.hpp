@@ -1,5 +1,6 @@
-// The ANCHORS test system (../shared/ANCHORS.md), shared by tests and
-// benchmarks: star 2.3 Msun; planet 1 M_J at a = 109 au, e = 0.123, varpi = 0,
+// The benchmark system, shared by tests and benchmarks (and run on
+// REBOUND by the peer drivers for side-by-side figures): Step 1 of Chiang
+// et al. (2009) with a 1 M_J planet: star 2.3 Msun; planet 1 M_J at a = 109 au, e = 0.123, varpi = 0,
 // at periastron; test particles with a uniform in 120-140 au, e ~ 0.11 aligned
 // with the planet (omega = -Omega), i <= 0.025 rad, Omega and M uniform;
 // dt = 15000 d.

@@ -1,17 +1,23 @@
 // keeler/core/config.hpp — library version and the versioned inline namespace.
 //
-// Every keeler declaration lives in keeler::v1 (an inline namespace), so code
-// built against incompatible major versions fails at link time instead of
-// mixing silently. Users write keeler::name; the v1 is invisible to them.
+// Every keeler declaration lives in an inline namespace named after the
+// version that fixes its interface: keeler::v0_1 while the major version is
+// 0 (every minor release may change it), keeler::v1 from 1.0 on. Code built
+// against incompatible versions fails at link time instead of mixing
+// silently. Users write keeler::name; the inline namespace is invisible to
+// them.
 #pragma once
 
 #define KEELER_VERSION_MAJOR 0
 #define KEELER_VERSION_MINOR 1
 #define KEELER_VERSION_PATCH 0
 
+/// The inline namespace of this version (see above).
+#define KEELER_ABI_NAMESPACE v0_1
+
 #define KEELER_NAMESPACE_BEGIN \
   namespace keeler {           \
-  inline namespace v1 {
+  inline namespace KEELER_ABI_NAMESPACE {
 #define KEELER_NAMESPACE_END \
   }                          \
   }
@@ -32,9 +38,8 @@
 /// Inlines every call in the function's body, recursively (GCC's and
 /// Clang's flatten): for the hot functions whose callees must be inlined for
 /// their lane loops to get compile-time trip counts (Bulirsch-Stoer's
-/// right-hand side: whether GCC inlined the force policy there depended on
-/// what else the translation unit held, and the same code ran 19% slower
-/// in a larger one; docs/bulirsch_stoer.md).
+/// right-hand side: without it, whether GCC inlined the force policy there
+/// depended on what else the translation unit held).
 #if defined(__GNUC__) || defined(__clang__)
 #define KEELER_FLATTEN [[gnu::flatten]]
 #else

@@ -105,15 +105,17 @@ namespace detail {
 inline constexpr int elliptic_fast_iterations = 1;
 /// The revision of the drift's arithmetic, part of the Wisdom-Holman map's
 /// checkpoint fingerprint: 2 since the kernel takes six divisions, two
-/// square roots and one sin/cos per lane (December 2026; results differ
-/// from revision 1 by round-off).
+/// square roots and one sin/cos per lane (results differ from revision 1
+/// by round-off; CHANGELOG.md lists the revisions).
 inline constexpr int kepler_drift_revision = 2;
 inline constexpr int elliptic_rescue_iterations = 3;
 
 /// One particle through the elliptic kernel with Iterations Halley steps;
 /// returns false (state untouched) when the lane must go further. Branch-free
 /// apart from the final select, so that a loop over particles calling it
-/// vectorizes.
+/// vectorizes. One straight-line function on purpose: the compiler must
+/// inline it whole into the lane loop and keep every intermediate in
+/// registers; cut into calls, it would neither vectorize nor read better.
 template <int Iterations, bool Masks = true, class T>
 [[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz,
                                                        T gm, T dt, T& inv_r) {
@@ -167,7 +169,7 @@ template <int Iterations, bool Masks = true, class T>
   const T cA = T(0.5) * es * inv_d1, cB = (T(1) / T(6)) * ec * inv_d1, cC = (T(-1) / T(24)) * es * inv_d1;
   const T xs = w * (T(1) + w * (-cA + w * ((T(2) * cA * cA - cB) + w * (T(5) * cA * (cB - cA * cA) - cC))));
   const bool w_small = abs(w) <= T(1.2), xs_near = abs(xs - dm) <= T(1.5);
-  const bool xs_ok = (xs == xs) & w_small & xs_near;  // finite and near
+  const bool xs_ok = (xs == xs) & w_small & xs_near;  // finite and near  NOLINT(misc-redundant-expression): false for NaN
   T xe = lane_select<Masks>(xs_ok, xs, dm);
   auto sc = polynomial_sincos<Masks>(xe);
   T delta = T(0);
@@ -321,6 +323,9 @@ bool drift_hyperbolic_inbound(vec3<T>& r, vec3<T>& v, T dt, T gm, drift_result& 
 }
 
 /// The universal-variable solver for any conic; see the header comment.
+/// One function: a straight-line numerical kernel (the start, the Laguerre
+/// iteration inside its bracket, f and g) read best in the order of the
+/// algorithm in Danby sec. 6.9.
 template <class T>
 drift_result drift_universal(vec3<T>& r, vec3<T>& v, T dt, T gm) {
   drift_result hres;
@@ -500,23 +505,22 @@ struct alignas(64) drift_block {
 /// 3200 instructions; eight bytes made 4 lanes, one vector each, no spills,
 /// but a single dependency chain of the whole kernel per iteration with
 /// nothing to overlap it; two bytes make 16 lanes, four independent chains
-/// and few spills, and were fastest (docs/wisdom_holman.md, "Operations per
-/// particle-step").
+/// and few spills, and were fastest.
 using drift_flag = std::uint16_t;
 
 /// The vectorized loop over exactly Lanes lanes starting at the given
 /// pointers; ok[k] says whether lane k converged (else it is unchanged).
-/// With q, also q[k] = 1/r^3 at the end of lane k (where it converged).
+/// With inv_r3, also inv_r3[k] = 1/r^3 at the end of lane k (where it converged).
 template <int Iterations, std::size_t Lanes, class T, class GmOf>
 void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx,
                  T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
-                 drift_flag* __restrict ok, T* __restrict q) {
-  if (q) {
+                 drift_flag* __restrict ok, T* __restrict inv_r3) {
+  if (inv_r3) {
 KEELER_IVDEP
     for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes with 1/r^3 (tests/vectorize)
       T ir;
       ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir);
-      q[k] = ir * ir * ir;
+      inv_r3[k] = ir * ir * ir;
     }
   } else {
 KEELER_IVDEP
@@ -561,7 +565,7 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
   drift_flag ok[drift_block_lanes];
   // Lanes the fast pass leaves, gathered across blocks for the rescue pass.
   drift_block<T, drift_rescue_lanes> rescue;
-  alignas(64) T rescue_q[drift_rescue_lanes];
+  alignas(64) T rescue_inv_r3[drift_rescue_lanes];
   std::size_t rescue_index[drift_rescue_lanes];
   drift_flag rescue_ok[drift_rescue_lanes];  // apart from ok: a flush happens mid-scan
   std::size_t nrescue = 0;
@@ -591,7 +595,7 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
     const T* g = rescue.gm;
     drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes>(
         rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz, [g](std::size_t k) { return g[k]; }, dt,
-        rescue_ok, cube ? rescue_q : nullptr);
+        rescue_ok, cube ? rescue_inv_r3 : nullptr);
     for (std::size_t k = 0; k < nrescue; ++k) {
       const std::size_t i = rescue_index[k];
       if (!rescue_ok[k]) {
@@ -600,7 +604,7 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
       }
       px[i] = rescue.x[k], py[i] = rescue.y[k], pz[i] = rescue.z[k];
       pvx[i] = rescue.vx[k], pvy[i] = rescue.vy[k], pvz[i] = rescue.vz[k];
-      if (cube) inv_r3[i] = rescue_q[k];
+      if (cube) inv_r3[i] = rescue_inv_r3[k];
     }
     nrescue = 0;
   };
@@ -629,21 +633,20 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
           blk.gm[k] = gm_of(i);
         }
         const T* g = blk.gm;
-        alignas(64) T blk_q[drift_tail_lanes];
+        alignas(64) T block_inv_r3[drift_tail_lanes];
         drift_lanes<elliptic_fast_iterations, drift_tail_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
                                                                 [g](std::size_t k) { return g[k]; }, dt, ok + d,
-                                                                cube ? blk_q : nullptr);
+                                                                cube ? block_inv_r3 : nullptr);
         for (std::size_t k = 0; k < mt; ++k) {
           px[c + k] = blk.x[k], py[c + k] = blk.y[k], pz[c + k] = blk.z[k];
           pvx[c + k] = blk.vx[k], pvy[c + k] = blk.vy[k], pvz[c + k] = blk.vz[k];
-          if (cube) inv_r3[c + k] = blk_q[k];
+          if (cube) inv_r3[c + k] = block_inv_r3[k];
         }
       }
     }
     // Usually every lane of a block converged: one vectorized pass over the
-    // flags says so, and the lane-by-lane scan (a branch per particle, ~5%
-    // of a Wisdom-Holman step on the Zen 5 of docs/wisdom_holman.md) runs
-    // only for a block that has a lane to rescue.
+    // flags says so, and the lane-by-lane scan (a branch per particle)
+    // runs only for a block that has a lane to rescue.
     if (all_converged(m, ok)) continue;
     for (std::size_t k = 0; k < m; ++k) {
       if (ok[k]) continue;

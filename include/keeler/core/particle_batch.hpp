@@ -187,9 +187,8 @@ class particle_batch {
   // Particles [i, j) to [out, out + j - i), out < i: a long run by one block
   // copy per array, a short one particle by particle (where a call per run
   // and array would cost more than the moves: removals come dense early in
-  // a run, ~20% of a batch in one step). Not inlined: inlined into the
-  // map's step loop it cost that loop 2-4% at N = 1000 in GCC 12's code
-  // (docs/wisdom_holman.md, "Removal checks and compaction").
+  // a run). Not inlined: inlined into the map's step loop it made GCC 12's
+  // code of that loop slower.
   [[gnu::noinline]] void move_run(std::size_t i, std::size_t j, std::size_t out) {
     if (j - i >= 64) {
       for (auto* a : arrays()) std::copy(a->data() + i, a->data() + j, a->data() + out);

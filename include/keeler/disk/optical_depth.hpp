@@ -46,7 +46,7 @@ namespace detail {
 /// profile in the order given, and the small-grain term: which profile it
 /// multiplies (the beta = 0 one, or the reference) and its factor.
 template <class T>
-struct linearcombo_weights {
+struct optical_depth_weights {
   std::vector<T> factor;  ///< per profile (the beta = 0 profile's: tail_factor)
   std::size_t tail = 0;   ///< the profile of the small-grain term
   T tail_factor = T(0);
@@ -55,7 +55,7 @@ struct linearcombo_weights {
 };
 
 template <class T>
-linearcombo_weights<T> linearcombo(const std::vector<beta_profile<T>>& profiles, T q) {
+optical_depth_weights<T> weights_of(const std::vector<beta_profile<T>>& profiles, T q) {
   constexpr const char* where = "optical_depth";
   detail::require(!profiles.empty(), where, "profiles.size()", profiles.size(), "must be >= 1");
   detail::require(q > T(3), where, "q", q, "must be > 3 (the small-grain sum diverges otherwise)");
@@ -91,7 +91,7 @@ linearcombo_weights<T> linearcombo(const std::vector<beta_profile<T>>& profiles,
   };
   const beta_profile<T>& ref = *nonzero.front();
   const T ref_peak = peak(ref);
-  linearcombo_weights<T> w;
+  optical_depth_weights<T> w;
   w.factor.assign(profiles.size(), T(0));
   for (const auto* p : nonzero) {
     const auto k = std::size_t(p - profiles.data());
@@ -113,7 +113,7 @@ linearcombo_weights<T> linearcombo(const std::vector<beta_profile<T>>& profiles,
 /// for the grains below the reference bin.
 template <class T>
 std::vector<T> optical_depth(const std::vector<beta_profile<T>>& profiles, T q = T(3.5)) {
-  const auto w = detail::linearcombo(profiles, q);
+  const auto w = detail::weights_of(profiles, q);
   const std::size_t n = profiles.front().density.size();
   std::vector<T> tau(n, T(0));
   for (const std::size_t k : w.nonzero)
@@ -129,7 +129,7 @@ std::vector<T> optical_depth(const std::vector<beta_profile<T>>& profiles, T q =
 /// rounding: it adds them as it goes).
 template <class T>
 std::vector<std::vector<T>> optical_depth_terms(const std::vector<beta_profile<T>>& profiles, T q = T(3.5)) {
-  const auto w = detail::linearcombo(profiles, q);
+  const auto w = detail::weights_of(profiles, q);
   std::vector<std::vector<T>> terms;
   auto add = [&](const beta_profile<T>& p, T f) {
     terms.emplace_back(p.density.size());

@@ -40,6 +40,7 @@
 // Wisdom-Holman map without the explicit opt-in midpoint_kick<F>.
 #pragma once
 
+#include <keeler/core/body_field.hpp>
 #include <keeler/core/config.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
@@ -58,84 +59,6 @@
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
-
-/// The massive bodies at one instant, as the particles' frame sees them.
-///
-/// Positions and velocities are in the frame the particles are integrated in
-/// (barycentric for the Wisdom-Holman map's own N-body planets, heliocentric
-/// elsewhere). Body 0 is the star. `kepler_gm` is the GM of the Kepler term
-/// the integrator's drift carries about the frame's origin (0 when there is
-/// none; per particle it is reduced by the particle's central fraction);
-/// `frame_acceleration` is the acceleration of the frame's origin (zero in
-/// an inertial frame; the star's acceleration in the heliocentric frame,
-/// whose negative is the indirect term).
-template <class T = double>
-struct body_field {
-  T t = T(0);
-  std::span<const vec3<T>> position;
-  std::span<const vec3<T>> velocity;
-  std::span<const T> gm;
-  std::span<const T> hill_radius;  ///< per body; 0 for the star
-  vec3<T> frame_acceleration = vec3<T>::Zero();
-  T kepler_gm = T(0);
-  std::size_t size() const noexcept { return gm.size(); }
-};
-
-/// A massive body given by its GM (au^3/yr^2) and heliocentric state.
-template <class T = double>
-struct massive_body {
-  T gm = T(0);
-  cartesian_state<T> heliocentric;
-};
-
-/// Storage a body_field can view: the bodies' positions, velocities, GMs and
-/// Hill radii at one instant.
-template <class T = double>
-struct body_field_storage {
-  std::vector<vec3<T>> position, velocity;
-  std::vector<T> gm, hill;
-  vec3<T> frame_acceleration = vec3<T>::Zero();
-  T kepler_gm = T(0);
-  body_field<T> view(T t) const {
-    body_field<T> f;
-    f.t = t;
-    f.position = position;
-    f.velocity = velocity;
-    f.gm = gm;
-    f.hill_radius = hill;
-    f.frame_acceleration = frame_acceleration;
-    f.kepler_gm = kepler_gm;
-    return f;
-  }
-};
-
-/// Read-only structure-of-arrays view of particles [0, n): positions,
-/// velocities and each particle's beta.
-template <class T = double>
-struct particle_view {
-  const T* x;
-  const T* y;
-  const T* z;
-  const T* vx;
-  const T* vy;
-  const T* vz;
-  const T* beta;
-  std::size_t n;
-
-  /// The whole batch.
-  static particle_view of(const particle_batch<T>& b) {
-    return {b.x(), b.y(), b.z(), b.vx(), b.vy(), b.vz(), b.beta(), b.size()};
-  }
-};
-
-/// Accelerations of particles [0, n), added to by force policies.
-template <class T = double>
-struct acceleration_view {
-  T* ax;
-  T* ay;
-  T* az;
-  std::size_t n;
-};
 
 /// What a force policy must provide (see the header's table).
 template <class F, class T = double>
@@ -287,7 +210,7 @@ void add_acceleration_part(const F& f, const body_field<T>& field, const particl
 /// for NaN and +-inf alike; x^2 + y^2 + z^2 > 0 (terms >= 0, so in any order
 /// of summation) is r.squaredNorm() > 0.
 template <class T>
-bool particles_plainly_valid(const particle_batch<T>& b, bool beta_zero) {
+bool batch_passes_input_checks(const particle_batch<T>& b, bool beta_zero) {
   const std::size_t n = b.size();
   const T *x = b.x(), *y = b.y(), *z = b.z(), *vx = b.vx(), *vy = b.vy(), *vz = b.vz(), *beta = b.beta();
   const T big = std::numeric_limits<T>::max();
@@ -309,11 +232,11 @@ bool particles_plainly_valid(const particle_batch<T>& b, bool beta_zero) {
 template <class F, class T>
 void check_particles_for(const particle_batch<T>& b, const char* where) {
   // The usual case, a valid batch, in one vectorized pass (the checks below
-  // build their names and messages particle by particle: at 10^4 particles
-  // they took ~60% of a one-step Wisdom-Holman call); they run only to name
+  // build their names and messages particle by particle, which would cost
+  // more than a short integrate() call itself); they run only to name
   // the first particle that breaks a rule. The pass must never accept what
   // the rules reject (tested); where it rejects, the rules decide.
-  if (particles_plainly_valid(b, !uses_beta_v<F>)) return;
+  if (batch_passes_input_checks(b, !uses_beta_v<F>)) return;
   for (std::size_t i = 0; i < b.size(); ++i) {
     try {
       check_state(where, b.position(i), b.velocity(i));

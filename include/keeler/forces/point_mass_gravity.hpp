@@ -81,18 +81,18 @@ struct particle_central {
   const T* k;
   T operator()(std::size_t i) const { return k[i]; }
 };
-/// A central term whose 1/|r|^3 is already known per particle (q[i]: the
-/// Wisdom-Holman drift's own 1/r, cubed), k(i) q[i] r: no square root and
+/// A central term whose 1/|r|^3 is already known per particle (inv_r3[i]: the
+/// Wisdom-Holman drift's own 1/r, cubed), k(i) inv_r3[i] r: no square root and
 /// no division of its own.
 template <class Central, class T>
 struct central_known_cube {
   static constexpr bool active = true;
   Central k;
-  const T* q;
+  const T* inv_r3;
   T operator()(std::size_t i) const { return T(k(i)); }
 };
 template <class C>
-inline constexpr bool known_cube = requires(const C& c) { c.q; };
+inline constexpr bool known_cube = requires(const C& c) { c.inv_r3; };
 
 /// B bodies seen at one time by every particle (shared positions), then the
 /// central term and the constant c: a[i] += (or =, if Assign) the sum. One
@@ -106,7 +106,7 @@ void point_mass_pass(std::size_t n, const T* __restrict x, const T* __restrict y
     T sx = -cx, sy = -cy, sz = -cz;
     for (std::size_t b = 0; b < B; ++b) add_point_mass(x[i], y[i], z[i], bx[b], by[b], bz[b], gm[b], sx, sy, sz);
     if constexpr (known_cube<Central>) {
-      const T f = T(central(i)) * central.q[i];
+      const T f = T(central(i)) * central.inv_r3[i];
       sx += f * x[i], sy += f * y[i], sz += f * z[i];
     } else if constexpr (Central::active) {
       add_central(x[i], y[i], z[i], T(central(i)), sx, sy, sz);
@@ -145,14 +145,14 @@ void lane_star(T gm_star, const T* __restrict x, const T* __restrict y, const T*
 }
 
 /// One planet for W lanes, each at its own time (positions px, py, pz and
-/// q = 1/|r_p|^3 per lane): its direct term and its indirect term
+/// inv_r3 = 1/|r_p|^3 per lane): its direct term and its indirect term
 /// -gm r_p / r_p^3 (heliocentric frame), added (Bulirsch-Stoer's lanes).
 template <std::size_t W, class T>
 void lane_planet(T gm, const T* __restrict x, const T* __restrict y, const T* __restrict z, const T* __restrict px,
-                 const T* __restrict py, const T* __restrict pz, const T* __restrict q, T* __restrict ax,
+                 const T* __restrict py, const T* __restrict pz, const T* __restrict inv_r3, T* __restrict ax,
                  T* __restrict ay, T* __restrict az) {
   for (std::size_t l = 0; l < W; ++l) {
-    const T g = gm * q[l];
+    const T g = gm * inv_r3[l];
     T sx = -g * px[l], sy = -g * py[l], sz = -g * pz[l];
     add_point_mass(x[l], y[l], z[l], px[l], py[l], pz[l], gm, sx, sy, sz);
     ax[l] += sx, ay[l] += sy, az[l] += sz;

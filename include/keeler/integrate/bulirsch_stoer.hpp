@@ -43,17 +43,18 @@
 #pragma once
 
 #include <keeler/core/config.hpp>
-#include <keeler/core/detail/parallel.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/core/vector.hpp>
 #include <keeler/forces/force.hpp>
-#include <keeler/forces/planetary_system.hpp>
 #include <keeler/forces/point_mass_gravity.hpp>
 #include <keeler/integrate/bulirsch_stoer_parts.hpp>
+#include <keeler/integrate/driver.hpp>
 #include <keeler/integrate/observer.hpp>
-#include <keeler/integrate/planet_ephemeris.hpp>
 #include <keeler/integrate/removal.hpp>
+#include <keeler/parallel/thread_pool.hpp>
+#include <keeler/systems/planet_ephemeris.hpp>
+#include <keeler/systems/planetary_system.hpp>
 
 #include <algorithm>
 #include <array>
@@ -77,7 +78,7 @@ struct bulirsch_stoer_options {
   unsigned threads = 1;
   int max_columns = 5;                  ///< extrapolation columns (order up to 2 max_columns)
   std::uint64_t max_steps = 100000000;  ///< per particle
-  /// For nbody_planets: how the planets are tabulated (integrate/planet_ephemeris.hpp).
+  /// For nbody_planets: how the planets are tabulated (systems/planet_ephemeris.hpp).
   planet_ephemeris_options<T> ephemeris{};
 };
 
@@ -88,6 +89,12 @@ struct bulirsch_stoer_stats {
   std::uint64_t lane_evaluations = 0;   ///< right-hand sides computed, idle lanes included
   std::uint64_t observation_steps = 0;  ///< steps taken to reach observed times
   std::uint64_t observation_rhs = 0;    ///< their right-hand sides
+
+  bulirsch_stoer_stats& operator+=(const bulirsch_stoer_stats& o) noexcept {
+    accepted += o.accepted, rejected += o.rejected, rhs += o.rhs, lane_evaluations += o.lane_evaluations;
+    observation_steps += o.observation_steps, observation_rhs += o.observation_rhs;
+    return *this;
+  }
 };
 
 /// Adaptive Bulirsch-Stoer for test particles; see the header comment.
@@ -97,27 +104,32 @@ struct bulirsch_stoer_stats {
 ///                             keeler::hill_or_distance(1e4));
 ///   bs.integrate(grains, 0.0, 1e5);   // heliocentric batch with each grain's beta, in place
 template <planetary_system System, class Force = no_force, class Removal = no_removal>
-class bulirsch_stoer {
+class bulirsch_stoer
+    : public integrator_driver<bulirsch_stoer_options<typename System::scalar_type>, System, Force, Removal> {
+  using driver = integrator_driver<bulirsch_stoer_options<typename System::scalar_type>, System, Force, Removal>;
+
  public:
-  using scalar_type = typename System::scalar_type;
-  using system_type = System;
-  using force_type = Force;
-  using removal_type = Removal;
-  using options_type = bulirsch_stoer_options<scalar_type>;
+  using typename driver::scalar_type;
+  using typename driver::options_type;
   using stats_type = bulirsch_stoer_stats;
+  static constexpr integrator_kind kind = integrator_kind::bulirsch_stoer;
+  /// system() stays as it was given: nbody_planets are tabulated from it.
+  static constexpr bool carries_planets = false;
 
   /// Particles run side by side in one vector loop: 16 doubles, two AVX-512
   /// registers or four AVX2 registers per variable, so that each operation
-  /// has two (four) independent dependency chains to overlap. With 8 lanes
-  /// (one AVX-512 register) a right-hand side was one chain of latencies
-  /// and AVX-512 ran no faster than AVX2; 16 lanes were 1.2x (AVX-512) and
-  /// 1.1x (AVX2) faster than 8, 32 and 64 lanes slower than 16 (on a Zen 5;
-  /// docs/bulirsch_stoer.md, "Sixteen lanes"). A particle's result does not
-  /// depend on the lane count.
+  /// has two (four) independent dependency chains to overlap: with 8 lanes
+  /// (one AVX-512 register) a right-hand side is one chain of latencies.
+  /// 16 was the fastest of 8, 16, 32 and 64 (docs/bulirsch_stoer.md,
+  /// "Lanes"). A particle's result does not depend on the lane count.
   static constexpr std::size_t lanes = 16;
 
  private:
   using T = scalar_type;
+  using driver::force_;
+  using driver::opt_;
+  using driver::removal_;
+  using driver::system_;
   static_assert((detail::check_force_policy<Force, T>(), true));
   static_assert(removal_rule<Removal, T>,
                 "keeler::bulirsch_stoer: the Removal parameter is not a removal rule: it needs a default "
@@ -132,12 +144,12 @@ class bulirsch_stoer {
   /// The planetary system, the tolerances and threads, the force policy
   /// beyond the system's gravity, the removal rules.
   bulirsch_stoer(System system, options_type options = {}, Force force = Force{}, Removal removal = Removal{})
-      : system_(std::move(system)), opt_(options), force_(std::move(force)), removal_(std::move(removal)) {
+      : driver(std::move(system), options, std::move(force), std::move(removal)) {
     constexpr const char* where = "bulirsch_stoer";
     detail::require_finite(where, "eps_rel", options.eps_rel);
     detail::require(options.eps_rel > T(0), where, "eps_rel", options.eps_rel, "must be > 0");
     detail::require(options.eps_abs >= T(0), where, "eps_abs", options.eps_abs, "must be >= 0");
-    detail::require(options.threads >= 1, where, "threads", options.threads, "must be >= 1");
+    detail::check_threads(where, options.threads);
     detail::require(options.max_columns >= 3 && options.max_columns <= bs_parts::max_columns, where,
                     "max_columns", options.max_columns, "must be in [3, 12]");
     control_.last = options.max_columns - 1;
@@ -147,10 +159,6 @@ class bulirsch_stoer {
     star_.hill = {T(0)};
   }
 
-  const options_type& options() const noexcept { return opt_; }
-  const Force& force() const noexcept { return force_; }
-  const Removal& removal() const noexcept { return removal_; }
-  const System& system() const noexcept { return system_; }
   /// The table of nbody_planets built so far (empty before the first call).
   const std::optional<planet_ephemeris<T>>& ephemeris() const noexcept
     requires tabulate
@@ -161,15 +169,9 @@ class bulirsch_stoer {
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
   /// its kind, tolerances, columns, the masses.
   std::vector<double> fingerprint() const {
-    std::vector<double> f = {2.0, double(opt_.eps_rel), double(opt_.eps_abs), double(opt_.max_columns),
-                             tabulate ? 1.0 : 0.0};
-    const auto m = detail::system_masses(system_);
-    f.insert(f.end(), m.begin(), m.end());
-    return f;
+    return this->fingerprint_of(kind, {double(opt_.eps_rel), double(opt_.eps_abs), double(opt_.max_columns),
+                                       tabulate ? 1.0 : 0.0});
   }
-
-  /// Removals of every call so far, in the order of each run (time, id).
-  const std::vector<removal_record<T>>& removals() const noexcept { return removals_; }
 
   /// Advances every particle of the batch (heliocentric) from t0 to t1 in
   /// place; removed particles leave the batch and are recorded in
@@ -178,13 +180,12 @@ class bulirsch_stoer {
     requires observer<std::remove_cvref_t<Observer>, T>
   bulirsch_stoer_stats integrate(particle_batch<T>& batch, T t0, T t1, Observer&& obs = Observer{}) {
     constexpr const char* where = "bulirsch_stoer::integrate";
-    detail::require_finite(where, "t0", t0);
-    detail::require_finite(where, "t1", t1);
+    detail::check_span(where, t0, t1);
     const std::size_t n = batch.size();
     detail::check_particles_for<Force>(batch, where);
     const ephemeris_type& eph = ephemeris_for(t0, t1);
     run r{*this, eph, batch, t0, t1, detail::observation_times(obs, t0, t1)};
-    r.go();
+    r.run_threads();
     for (std::size_t o = 0; o < r.obs_times.size(); ++o) {
       particle_batch<T> at;
       for (std::size_t i = 0; i < n; ++i)
@@ -271,14 +272,9 @@ class bulirsch_stoer {
 
   struct run;
 
-  System system_;
-  options_type opt_;
-  Force force_;
-  Removal removal_;
   bs_parts::step_controller<T> control_;
   body_field_storage<T> star_;  // the star alone, for star_only policies
   std::optional<planet_ephemeris<T>> table_;
-  std::vector<removal_record<T>> removals_;
 };
 
 // One integrate() call: the particles' results, the observed states, and the
@@ -295,7 +291,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
   std::vector<unsigned char> seen{};
   bulirsch_stoer_stats stats{};
 
-  void go() {
+  void run_threads() {
     const std::size_t n = batch.size();
     res.assign(n, {});
     obs_state.assign(obs_times.size() * n, {});
@@ -304,11 +300,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
     std::vector<bulirsch_stoer_stats> st(nth);
     std::atomic<std::size_t> next{0};  // the next particle for any thread's free lane
     detail::run_parallel(nth, [&](std::size_t c) { lanes_of_one_thread(next, st[c]); });
-    for (const auto& s : st) {
-      stats.accepted += s.accepted, stats.rejected += s.rejected, stats.rhs += s.rhs;
-      stats.lane_evaluations += s.lane_evaluations;
-      stats.observation_steps += s.observation_steps, stats.observation_rhs += s.observation_rhs;
-    }
+    stats = detail::sum_stats<bulirsch_stoer_stats>(st);
   }
 
   // The batch and the records from the results.
@@ -321,8 +313,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
         fresh.push_back({batch.id(i), res[i].t, res[i].cause, res[i].body, res[i].state, batch.beta()[i]});
     }
     batch.remove_if([&](std::size_t i) { return res[i].cause != removal_cause::none; });
-    detail::sort_removals(fresh, t1 >= t0 ? T(1) : T(-1));
-    bs.removals_.insert(bs.removals_.end(), fresh.begin(), fresh.end());
+    bs.record_removals(std::move(fresh), t1 >= t0 ? T(1) : T(-1));
   }
 
   // A lane's particle, its controller, and what it is doing: its own step,
@@ -355,16 +346,16 @@ struct bulirsch_stoer<System, Force, Removal>::run {
     bs_parts::midpoint_work<T, W> mid;
     std::array<std::array<lane6, bs_parts::max_columns + 1>, 2> rows;
     alignas(64) T t[W], H[W], err[W], beta[W];
-    std::array<lane_state, W> ls;
+    std::array<lane_state, W> lanes;
     const T dir = t1 >= t0 ? T(1) : T(-1);
     std::size_t live = 0;
     const std::size_t nobs = obs_times.size();
-    auto target = [&](std::size_t l) { return ls[l].ghost ? obs_times[ls[l].next_obs] : t1; };
+    auto target = [&](std::size_t l) { return lanes[l].ghost ? obs_times[lanes[l].next_obs] : t1; };
     auto record = [&](std::size_t l) {  // lane l is at observed time next_obs
-      const std::size_t slot = ls[l].next_obs * hi + ls[l].index;
+      const std::size_t slot = lanes[l].next_obs * hi + lanes[l].index;
       for (int q = 0; q < 3; ++q) obs_state[slot].r[q] = y.c[q][l], obs_state[slot].v[q] = y.c[q + 3][l];
       seen[slot] = 1;
-      ++ls[l].next_obs;
+      ++lanes[l].next_obs;
     };
 
     // Puts particle i into lane l (state, time t0, initial step and order).
@@ -376,32 +367,32 @@ struct bulirsch_stoer<System, Force, Removal>::run {
       beta[l] = batch.beta()[i];
       // Initial step: a small fraction of the local dynamical time r / v.
       H[l] = dir * std::min(std::abs(t1 - t0), T(0.01) * s.r.norm() / std::max(s.v.norm(), T(1e-300)));
-      ls[l] = lane_state{};
-      ls[l].live = true, ls[l].index = i, ls[l].ctl.k = C.first_column();
-      while (ls[l].next_obs < nobs && obs_times[ls[l].next_obs] == t0) record(l);
+      lanes[l] = lane_state{};
+      lanes[l].live = true, lanes[l].index = i, lanes[l].ctl.k = C.first_column();
+      while (lanes[l].next_obs < nobs && obs_times[lanes[l].next_obs] == t0) record(l);
     };
     // Ends lane l's particle; the next one takes the lane, or the lane idles
     // on its particle's start state (finite, harmless) until all are done.
     auto retire = [&](std::size_t l) {
-      particle_result& r = res[ls[l].index];
+      particle_result& r = res[lanes[l].index];
       for (int q = 0; q < 3; ++q) r.state.r[q] = y.c[q][l], r.state.v[q] = y.c[q + 3][l];
       if (r.cause == removal_cause::none) r.t = t[l];
       if (const std::size_t i = take(); i < hi) {
         load(l, i);
       } else {
-        ls[l].live = false, --live;
+        lanes[l].live = false, --live;
         for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l], yc.c[q][l] = T(0);
         t[l] = t0;
       }
     };
     auto enter_ghost = [&](std::size_t l) {
-      lane_state& s = ls[l];
+      lane_state& s = lanes[l];
       for (int q = 0; q < 6; ++q) s.saved_y[std::size_t(q)] = y.c[q][l], s.saved_yc[std::size_t(q)] = yc.c[q][l];
       s.saved_t = t[l], s.saved_H = H[l], s.saved_ctl = s.ctl;
       s.ghost = true;
     };
     auto leave_ghost = [&](std::size_t l) {
-      lane_state& s = ls[l];
+      lane_state& s = lanes[l];
       for (int q = 0; q < 6; ++q) y.c[q][l] = s.saved_y[std::size_t(q)], yc.c[q][l] = s.saved_yc[std::size_t(q)];
       t[l] = s.saved_t, H[l] = s.saved_H, s.ctl = s.saved_ctl;
       s.ghost = false;
@@ -422,7 +413,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
       // Before the step: an observed time inside it is reached first by a ghost.
       std::size_t pending = 0, pending_ghost = 0;
       for (std::size_t l = 0; l < W; ++l) {
-        lane_state& s = ls[l];
+        lane_state& s = lanes[l];
         if (s.live && !s.ghost && s.next_obs < nobs && dir * (t[l] + H[l] - obs_times[s.next_obs]) > T(0) &&
             obs_times[s.next_obs] != t1)
           enter_ghost(l);
@@ -451,7 +442,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
                                 cur[std::size_t(j - 1)].data(), err);
         // The controller, lane by lane.
         for (std::size_t l = 0; l < W; ++l) {
-          lane_state& s = ls[l];
+          lane_state& s = lanes[l];
           if (s.ctl.d != bs_parts::decision::pending) continue;
           C.observe(s.ctl, j, err[l]);
           if (s.ctl.d == bs_parts::decision::pending) continue;
@@ -463,7 +454,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
       }
       // Each lane's outcome: the new time, step and order, or the retry.
       for (std::size_t l = 0; l < W; ++l) {
-        lane_state& s = ls[l];
+        lane_state& s = lanes[l];
         if (!s.live) continue;
         if (s.ctl.d == bs_parts::decision::rejected) {
           ++(s.ghost ? st.observation_steps : st.rejected);

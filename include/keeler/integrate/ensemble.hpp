@@ -5,8 +5,8 @@
 //
 // The span [t0, t1] is cut into chunks of `chunk` years (the last one
 // shorter). After each chunk the particles, the removals so far, the time
-// reached and, for planets the integrator carries (nbody_planets in the
-// Wisdom-Holman map), the planets are written as one checkpoint
+// reached and, for planets the integrator carries (I::carries_planets:
+// nbody_planets in the Wisdom-Holman map), the planets are written as one checkpoint
 // (io/checkpoint.hpp); every chunk starts from the checkpointed states —
 // also when nothing was interrupted — so a resumed run is bitwise the same
 // as an uninterrupted one. A checkpoint carries a fingerprint of the run
@@ -29,10 +29,11 @@
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/core/particle_batch.hpp>
-#include <keeler/forces/planetary_system.hpp>
+#include <keeler/integrate/integrator.hpp>
 #include <keeler/integrate/observer.hpp>
 #include <keeler/integrate/removal.hpp>
 #include <keeler/io/checkpoint.hpp>
+#include <keeler/systems/planetary_system.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -48,22 +49,6 @@
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
-
-/// The common shape of keeler's integrators (wisdom_holman, bulirsch_stoer):
-/// constructed from (system, options, force, removal), advancing a
-/// heliocentric batch in place from t0 to t1 with an optional observer.
-template <class I>
-concept integrator = requires(I& i, particle_batch<typename I::scalar_type>& b, typename I::scalar_type t) {
-  typename I::scalar_type;
-  typename I::system_type;
-  typename I::options_type;
-  typename I::stats_type;
-  { i.integrate(b, t, t) } -> std::same_as<typename I::stats_type>;
-  { i.integrate(b, t, t, no_observer{}) } -> std::same_as<typename I::stats_type>;
-  { i.removals() } -> std::convertible_to<const std::vector<removal_record<typename I::scalar_type>>&>;
-  { i.system() } -> std::convertible_to<const typename I::system_type&>;
-  { i.fingerprint() } -> std::same_as<std::vector<double>>;
-};
 
 /// What a checkpointed run reports after each committed chunk.
 template <class T = double>
@@ -174,6 +159,7 @@ npy_array<double> planet_rows(const S& sys) {
 
 /// Puts the planets of planet_rows back into integ's system at time t.
 template <class I>
+  requires(I::carries_planets)
 void restore_planets(I& integ, const npy_array<double>& b, double t) {
   using S = typename I::system_type;
   std::vector<massive_body<double>> p;
@@ -207,11 +193,11 @@ auto chunk_share(Observer& obs, double a, double b, bool first, F f) {
 /// of them since wall0.
 inline chunk_report<double> make_report(const chunk_schedule& s, std::uint64_t done, std::size_t ran,
                                         std::size_t particles, std::chrono::steady_clock::time_point wall0) {
-  chunk_report<double> rep;
-  rep.chunks_done = done, rep.chunks_total = s.chunks, rep.t = s.end(done), rep.particles = particles;
-  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  rep.seconds_left = rep.seconds / double(ran) * double(s.chunks - done);
-  return rep;
+  chunk_report<double> report;
+  report.chunks_done = done, report.chunks_total = s.chunks, report.t = s.end(done), report.particles = particles;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  report.seconds_left = report.seconds / double(ran) * double(s.chunks - done);
+  return report;
 }
 
 }  // namespace detail
@@ -223,7 +209,7 @@ template <integrator I, class Observer = no_observer>
 checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>& start, double t0, double t1,
                                           const checkpoint_plan<double>& plan, Observer&& obs = Observer{}) {
   using T = double;
-  constexpr bool carries_planets = is_nbody_planets_v<typename I::system_type>;
+  constexpr bool carries_planets = I::carries_planets;
   constexpr const char* where = "run_checkpointed";
   const detail::chunk_schedule sched(where, t0, t1, plan.chunk);
   const std::vector<double> fp = detail::run_fingerprint(integ, start.size(), t0, t1, plan);

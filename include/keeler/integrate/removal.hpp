@@ -21,10 +21,10 @@
 // step and records each removal in one removal_record type.
 #pragma once
 
+#include <keeler/core/body_field.hpp>
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/core/vector.hpp>
-#include <keeler/forces/force.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +44,7 @@ enum class removal_cause : std::uint8_t {
   hill_sphere = 1,    ///< entered a planet's Hill sphere
   beyond_r_max = 2,   ///< went farther than r_max from the star
   solver_failure = 3, ///< the Kepler solver could not advance it
+  other = 4,          ///< a rule of the user's own (docs/extending.md)
 };
 
 /// A short name for a cause ("hill_sphere", ...).
@@ -53,6 +54,7 @@ constexpr std::string_view name(removal_cause c) {
     case removal_cause::hill_sphere: return "hill_sphere";
     case removal_cause::beyond_r_max: return "beyond_r_max";
     case removal_cause::solver_failure: return "solver_failure";
+    case removal_cause::other: return "other";
   }
   return "unknown";
 }
@@ -165,7 +167,7 @@ struct beyond_distance_rule {
       const T dx = p.x[i] - sx, dy = p.y[i] - sy, dz = p.z[i] - sz;
       const bool out_of_range = !(dx * dx + dy * dy + dz * dz <= r2max);  // NaN too
       // A select, not a conditional store: the loop vectorizes (the store
-      // under an if kept it scalar, ~1 ns per particle-step of the map).
+      // under an if kept it scalar).
       const bool set = out_of_range & (out[i] == removal_cause::none);
       out[i] = set ? cause : out[i];
     }

@@ -7,7 +7,7 @@
 // the Kepler terms). swift_whm (Levison & Duncan 1994) is the code Chiang et
 // al. (2009) used for their Step 1.
 //
-// The planetary system (forces/planetary_system.hpp) decides the frame:
+// The planetary system (systems/planetary_system.hpp) decides the frame:
 //  - nbody_planets: the map integrates the star and planets itself, in
 //    Jacobi coordinates (planet i relative to the barycentre of bodies
 //    0..i-1, eta_i = G (m_0 + ... + m_i)). A massless test particle is the
@@ -62,16 +62,17 @@
 #pragma once
 
 #include <keeler/core/config.hpp>
-#include <keeler/core/detail/parallel.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/core/kepler_drift.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/core/vector.hpp>
 #include <keeler/forces/force.hpp>
-#include <keeler/forces/planetary_system.hpp>
 #include <keeler/forces/point_mass_gravity.hpp>
+#include <keeler/integrate/driver.hpp>
 #include <keeler/integrate/observer.hpp>
 #include <keeler/integrate/removal.hpp>
+#include <keeler/parallel/thread_pool.hpp>
+#include <keeler/systems/planetary_system.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -116,8 +117,8 @@ namespace detail {
 
 /// The revision of the map's own arithmetic (beside kepler_drift_revision),
 /// part of its checkpoint fingerprint: 2 since the kick's Kepler term takes
-/// 1/r^3 from the drift (December 18 2026; results differ from revision 1
-/// by round-off).
+/// 1/r^3 from the drift (results differ from revision 1 by round-off;
+/// CHANGELOG.md lists the revisions).
 inline constexpr int wisdom_holman_revision = 2;
 
 /// Jacobi coordinates of bodies 0..N from inertial ones (index 0 of the
@@ -276,17 +277,25 @@ class wh_jacobi_planets {
 ///                            keeler::no_force{}, keeler::hill_or_distance(1000.0));
 ///   wh.integrate(belt, 0.0, 1e8);   // heliocentric batch, in place
 template <planetary_system System, class Force = no_force, class Removal = no_removal>
-class wisdom_holman {
+class wisdom_holman
+    : public integrator_driver<wisdom_holman_options<typename System::scalar_type>, System, Force, Removal> {
+  using driver = integrator_driver<wisdom_holman_options<typename System::scalar_type>, System, Force, Removal>;
+
  public:
-  using scalar_type = typename System::scalar_type;
-  using system_type = System;
-  using force_type = Force;
-  using removal_type = Removal;
-  using options_type = wisdom_holman_options<scalar_type>;
+  using typename driver::scalar_type;
+  using typename driver::options_type;
   using stats_type = wisdom_holman_stats;
+  static constexpr integrator_kind kind = integrator_kind::wisdom_holman;
+  /// With nbody_planets the map integrates the planets along with the
+  /// particles: system() is at the end of the last call.
+  static constexpr bool carries_planets = is_nbody_planets_v<System>;
 
  private:
   using T = scalar_type;
+  using driver::force_;
+  using driver::opt_;
+  using driver::removal_;
+  using driver::system_;
   static_assert((detail::check_force_policy<Force, T>(), true));
   static_assert(!Force::velocity_dependent || midpoint_kick_accepted_v<Force>,
                 "keeler::wisdom_holman: the force policy is velocity-dependent, and the symplectic map "
@@ -296,7 +305,7 @@ class wisdom_holman {
                 "keeler::wisdom_holman: the Removal parameter is not a removal rule: it needs a default "
                 "constructor and flag(const body_field<T>&, const particle_view<T>&, removal_cause*, "
                 "std::int32_t*) const (docs/api.md)");
-  static constexpr bool own_planets = is_nbody_planets_v<System>;
+  static constexpr bool own_planets = carries_planets;
   static constexpr bool central = has_central_part_v<Force, T>;
   static constexpr bool velocity_dependent = Force::velocity_dependent;
   // Whether the kick takes a Kepler term out (own planets: the drift's GM;
@@ -307,41 +316,33 @@ class wisdom_holman {
   /// The planetary system, the step and threads, the force policy beyond
   /// the system's gravity, the removal rules.
   wisdom_holman(System system, options_type options, Force force = Force{}, Removal removal = Removal{})
-      : system_(std::move(system)), opt_(options), force_(std::move(force)), removal_(std::move(removal)) {
+      : driver(std::move(system), options, std::move(force), std::move(removal)) {
     constexpr const char* where = "wisdom_holman";
     detail::require_finite(where, "options.dt", options.dt);
     detail::require(options.dt > T(0), where, "options.dt", options.dt,
                     "must be > 0 (yr; the direction is that of t1 - t0)");
-    detail::require(options.threads >= 1, where, "options.threads", options.threads, "must be >= 1");
+    detail::check_threads(where, options.threads);
     detail::require(options.segment_steps >= 1, where, "options.segment_steps", options.segment_steps,
                     "must be >= 1");
     detail::require(options.chunk_particles >= 1, where, "options.chunk_particles", options.chunk_particles,
                     "must be >= 1");
   }
 
-  const options_type& options() const noexcept { return opt_; }
-  const Force& force() const noexcept { return force_; }
-  const Removal& removal() const noexcept { return removal_; }
-  /// The planetary system; for nbody_planets, as integrated to the end of
-  /// the last integrate() call (its epoch is that time).
-  const System& system() const noexcept { return system_; }
-  /// Replaces the planetary system (e.g. planets read from a checkpoint).
-  void reset_system(System s) { system_ = std::move(s); }
+  /// Replaces the planets the map carries (e.g. read from a checkpoint).
+  void reset_system(System s)
+    requires carries_planets
+  {
+    system_ = std::move(s);
+  }
 
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
   /// its kind, its step, whether it carries its planets, the masses, and the
   /// revisions of the Kepler drift's and the map's arithmetic (a run resumed
   /// with others would not be bitwise the run it continues).
   std::vector<double> fingerprint() const {
-    std::vector<double> f = {1.0, double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision),
-                             double(detail::wisdom_holman_revision)};
-    const auto m = detail::system_masses(system_);
-    f.insert(f.end(), m.begin(), m.end());
-    return f;
+    return this->fingerprint_of(kind, {double(opt_.dt), own_planets ? 1.0 : 0.0,
+                                       double(detail::kepler_drift_revision), double(detail::wisdom_holman_revision)});
   }
-
-  /// Removals of every call so far, in the order of each run (time, id).
-  const std::vector<removal_record<T>>& removals() const noexcept { return removals_; }
 
   /// Advances the heliocentric particles from t0 to t1 in place (removed
   /// particles leave the batch and are recorded in removals()); calls the
@@ -351,8 +352,7 @@ class wisdom_holman {
     requires observer<std::remove_cvref_t<Observer>, T>
   wisdom_holman_stats integrate(particle_batch<T>& particles, T t0, T t1, Observer&& obs = Observer{}) {
     constexpr const char* where = "wisdom_holman::integrate";
-    detail::require_finite(where, "t0", t0);
-    detail::require_finite(where, "t1", t1);
+    detail::check_span(where, t0, t1);
     if constexpr (own_planets) {
       const T tol = T(1e-9) * opt_.dt;
       detail::require(std::abs(t0 - system_.epoch()) <= tol, where, "t0", t0,
@@ -364,7 +364,7 @@ class wisdom_holman {
     }
     check_particles(particles, where);
     run r(*this, particles, t0, t1);
-    r.go(obs);
+    r.integrate(obs);
     return r.stats;
   }
 
@@ -380,7 +380,7 @@ class wisdom_holman {
   struct alignas(128) chunk {
     particle_batch<T> p;
     aligned_vector<T> drift_gm;  // only with a central policy
-    aligned_vector<T> q;  // 1/r^3 at the positions the last drift ended at (kepler_term only)
+    aligned_vector<T> inv_r3;  // 1/r^3 at the positions the last drift ended at (kepler_term only)
     aligned_vector<T> ax, ay, az;  // position-dependent accelerations at the step end
     aligned_vector<T> vx, vy, vz;  // kicked velocities (copies)
     aligned_vector<T> bx, by, bz, mx, my, mz;  // midpoint kick: velocity-dependent part, midpoint velocities
@@ -406,13 +406,13 @@ class wisdom_holman {
 
   // The field's gravity with the drift's Kepler term taken out, plus the
   // force policy's terms (both kinds, or one kind), into the chunk's a.
-  // With q (the chunk's q, fresh from a drift to these positions), the
-  // Kepler term is k q r, with the drift's own 1/r: the square root and
+  // With inv_r3 (the chunk's inv_r3, fresh from a drift to these positions), the
+  // Kepler term is k inv_r3 r, with the drift's own 1/r: the square root and
   // division of k r / |r|^3 are the drift's already (docs/wisdom_holman.md,
   // "Operations per particle-step").
   template <int Part>  // 0: all terms; 1: gravity and position-only terms; 2: velocity-dependent terms only
   void accelerations(const body_field<T>& field, const chunk& c, const T* vx, const T* vy, const T* vz,
-                     T* ax, T* ay, T* az, const T* q = nullptr) const {
+                     T* ax, T* ay, T* az, const T* inv_r3 = nullptr) const {
     const std::size_t n = c.p.size();
     const particle_view<T> pv{c.p.x(), c.p.y(), c.p.z(), vx, vy, vz, c.p.beta(), n};
     const acceleration_view<T> av{ax, ay, az, n};
@@ -423,9 +423,9 @@ class wisdom_holman {
       const std::size_t first = own_planets ? 0 : 1;
       const T kgm = own_planets ? field.kepler_gm : T(0);
       const auto gravity = [&](auto k) {
-        if (q)
+        if (inv_r3)
           detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az,
-                                    detail::central_known_cube<decltype(k), T>{k, q}, field.frame_acceleration, true);
+                                    detail::central_known_cube<decltype(k), T>{k, inv_r3}, field.frame_acceleration, true);
         else
           detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az, k,
                                     field.frame_acceleration, true);
@@ -479,16 +479,16 @@ class wisdom_holman {
 
   // The chunk's position-dependent accelerations at a step end (all of a
   // for position-only forces, the position part otherwise); drifted: the
-  // positions are those the chunk's last drift ended at, and its q holds
+  // positions are those the chunk's last drift ended at, and its inv_r3 holds
   // their 1/r^3.
   void step_end_accelerations(const body_field<T>& field, chunk& c, bool drifted) const {
     const std::size_t n = c.p.size();
     c.ax.resize(n), c.ay.resize(n), c.az.resize(n);
-    const T* q = kepler_term && drifted ? c.q.data() : nullptr;
+    const T* inv_r3 = kepler_term && drifted ? c.inv_r3.data() : nullptr;
     if constexpr (velocity_dependent)
-      accelerations<1>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data(), q);
+      accelerations<1>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data(), inv_r3);
     else
-      accelerations<0>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data(), q);
+      accelerations<0>(field, c, c.p.vx(), c.p.vy(), c.p.vz(), c.ax.data(), c.ay.data(), c.az.data(), inv_r3);
   }
 
   // Kicks the chunk's velocities in place by tau.
@@ -520,25 +520,20 @@ class wisdom_holman {
   // The Kepler drift of a chunk by h (each particle about its own GM if the
   // policy is central).
   // With a Kepler term in the kick, the drift also leaves 1/r^3 at the
-  // new positions in c.q.
+  // new positions in c.inv_r3.
   batch_drift_result drift(chunk& c, T h, T kepler_gm) const {
-    T* q = nullptr;
-    if constexpr (kepler_term) c.q.resize(c.p.size()), q = c.q.data();
+    T* inv_r3 = nullptr;
+    if constexpr (kepler_term) c.inv_r3.resize(c.p.size()), inv_r3 = c.inv_r3.data();
     if constexpr (central) {
       const T* g = c.drift_gm.data();
       const T shift = own_planets ? T(0) : system_.gm_star();  // heliocentric drift_gm holds drift GM - G M_star
-      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [g, shift](std::size_t i) { return g[i] + shift; }, q);
+      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [g, shift](std::size_t i) { return g[i] + shift; }, inv_r3);
     } else {
       detail::check_drift_args("kepler_drift (batch)", h, kepler_gm);
-      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [kepler_gm](std::size_t) { return kepler_gm; }, q);
+      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [kepler_gm](std::size_t) { return kepler_gm; }, inv_r3);
     }
   }
 
-  System system_;
-  options_type opt_;
-  Force force_;
-  Removal removal_;
-  std::vector<removal_record<T>> removals_;
 };
 
 template <planetary_system System, class Force, class Removal>
@@ -560,6 +555,8 @@ struct wisdom_holman<System, Force, Removal>::run {
     std::uint64_t k;
     T partial;  // 0: at the step end
   };
+  std::vector<observation> requested;  // in time order
+  std::size_t next_obs = 0;            // the first not yet taken by a pass
 
   run(wisdom_holman& w, particle_batch<T>& b, T a, T z) : wh(w), out(b), t0(a), t1(z) {
     dir = t1 >= t0 ? T(1) : T(-1);
@@ -585,8 +582,63 @@ struct wisdom_holman<System, Force, Removal>::run {
     }
   }
 
-  void go(auto& obs) {
-    // The frame: barycentric for own planets (star's barycentric state), heliocentric otherwise.
+  // The observations of one pass of the threads: the requested ones up to
+  // step end k_last, the bodies at each partial step's time (ghost), and
+  // each one's parts from the chunks (snaps[o][c]).
+  struct pass_observations {
+    std::size_t first = 0;
+    std::vector<const observation*> list;
+    std::vector<field_storage> ghost;
+    std::vector<std::vector<particle_batch<T>>> snaps;
+  };
+
+  void integrate(auto& obs) {
+    const field_storage start = start_frame();
+    const std::size_t n = out.size();
+    chunks.resize(detail::wh_chunk_count(n, wh.opt_.threads, wh.opt_.chunk_particles));
+    schedule(obs);
+    if (steps == 0) {  // t1 = t0: the particles as they are
+      for (; next_obs < requested.size(); ++next_obs) obs(requested[next_obs].t, static_cast<const particle_batch<T>&>(out));
+      return;
+    }
+    // The opening half kick, and the observations at t0: done by each chunk
+    // at the start of the first segment's pass (one pass of the threads
+    // fewer per call: each pass wakes the pool's workers).
+    const T h1 = step_length(1);
+    if constexpr (own_planets) planets[0].open(h1);
+    const auto f0 = start.view(t0);
+    auto at0 = take_observations(0, [&](std::uint64_t) -> const field_storage& { return start; });
+    const vec3<T> rs0 = start.position[0], vs0 = start.velocity[0];
+    const auto open_chunk = [&](std::size_t c) {
+      fill_chunk(c, rs0, vs0);
+      auto& ch = chunks[c];
+      wh.step_end_accelerations(f0, ch, false);
+      for (std::size_t o = 0; o < at0.list.size(); ++o)
+        observe_chunk(f0, ch, T(0), *at0.list[o], at0.ghost[o], at0.snaps[o][c]);
+      wh.kick_in_place(f0, ch, h1 / T(2));
+    };
+    // Segments: the planets first, then the chunks; after the last step,
+    // each chunk back to heliocentric at the end (the planets' last field).
+    field_storage end;
+    for (std::uint64_t k0 = 0; k0 < steps;) {
+      const std::uint64_t k1 = std::min<std::uint64_t>(steps, k0 + wh.opt_.segment_steps);
+      std::vector<field_storage> fields = planets_segment(k0, k1, end);  // fields[i]: the step end k0 + 1 + i
+      auto seg = take_observations(k1, [&](std::uint64_t k) -> const field_storage& { return fields[k - k0 - 1]; });
+      detail::run_dynamic(wh.opt_.threads, chunks.size(), [&](std::size_t c) {
+        if (k0 == 0) open_chunk(c);
+        run_chunk(chunks[c], fields, k0, k1, seg.list, seg.ghost, seg.snaps, c);
+        if (k1 == steps) shift(chunks[c].p, vec3<T>(-end.position[0]), vec3<T>(-end.velocity[0]));
+      });
+      if (k0 == 0) deliver(obs, at0);
+      deliver(obs, seg);
+      k0 = k1;
+    }
+    finish(n);
+  }
+
+  // The frame: barycentric for own planets (the star's barycentric state),
+  // heliocentric otherwise; the bodies at t0 in it.
+  field_storage start_frame() {
     field_storage start;
     if constexpr (own_planets) {
       planets.emplace_back(wh.system_);
@@ -597,102 +649,81 @@ struct wisdom_holman<System, Force, Removal>::run {
       start.kepler_gm = wh.system_.gm_star();
       kepler_gm = wh.system_.gm_star();
     }
-    const vec3<T> rs0 = start.position[0], vs0 = start.velocity[0];
-    const std::size_t n = out.size();
-    const std::size_t nchunks = detail::wh_chunk_count(n, wh.opt_.threads, wh.opt_.chunk_particles);
-    chunks.resize(nchunks);
-    // Chunk c, particles [lo, hi) of the batch, in the map's frame (filled
-    // by the threads, in the first segment's pass).
-    const auto fill_chunk = [&](std::size_t c) {
-      auto& ch = chunks[c];
-      ch.p = out.slice(n * c / nchunks, n * (c + 1) / nchunks);
-      shift(ch.p, rs0, vs0);
-      if constexpr (central) {
-        // Each particle's drift GM: kepler_gm - phi G M_star; stored for the
-        // heliocentric frame as (drift GM - G M_star), the kick's central k.
-        aligned_vector<T> phi(ch.p.size(), T(0));
-        wh.force_.add_central_fraction(particle_view<T>::of(ch.p), phi.data());
-        ch.drift_gm.resize(ch.p.size());
-        const T gs = wh.system_.gm_star();
-        for (std::size_t i = 0; i < ch.p.size(); ++i)
-          ch.drift_gm[i] = own_planets ? kepler_gm - phi[i] * gs : -phi[i] * gs;
-      }
-    };
-    std::vector<observation> want;
+    return start;
+  }
+
+  // Chunk c: its particles of the batch, moved into the map's frame by
+  // (rs0, vs0) (filled by the threads, in the first segment's pass).
+  void fill_chunk(std::size_t c, const vec3<T>& rs0, const vec3<T>& vs0) {
+    const std::size_t n = out.size(), nchunks = chunks.size();
+    auto& ch = chunks[c];
+    ch.p = out.slice(n * c / nchunks, n * (c + 1) / nchunks);
+    shift(ch.p, rs0, vs0);
+    if constexpr (central) {
+      // Each particle's drift GM: kepler_gm - phi G M_star; stored for the
+      // heliocentric frame as (drift GM - G M_star), the kick's central k.
+      aligned_vector<T> phi(ch.p.size(), T(0));
+      wh.force_.add_central_fraction(particle_view<T>::of(ch.p), phi.data());
+      ch.drift_gm.resize(ch.p.size());
+      const T gs = wh.system_.gm_star();
+      for (std::size_t i = 0; i < ch.p.size(); ++i)
+        ch.drift_gm[i] = own_planets ? kepler_gm - phi[i] * gs : -phi[i] * gs;
+    }
+  }
+
+  // The observer's times as observations: the step end k at or before each,
+  // and the partial step from there.
+  void schedule(auto& obs) {
     for (const T t : detail::observation_times(obs, t0, t1)) {
       const T x = std::abs(t - t0) / wh.opt_.dt;
       std::uint64_t k = std::min<std::uint64_t>(std::uint64_t(std::floor(x)), steps);
       if (k < steps && std::abs(time_at(k + 1) - t) <= T(1e-9) * wh.opt_.dt) ++k;
       const T rest = t - time_at(k);
-      want.push_back({t, k, std::abs(rest) <= T(1e-9) * wh.opt_.dt ? T(0) : rest});
+      requested.push_back({t, k, std::abs(rest) <= T(1e-9) * wh.opt_.dt ? T(0) : rest});
     }
-    std::size_t next_obs = 0;
-    // Observations first .. first + snaps.size() - 1, each from its chunks' parts.
-    auto observe_ready = [&](std::vector<std::vector<particle_batch<T>>>& snaps, std::size_t first) {
-      for (std::size_t o = 0; o < snaps.size(); ++o) {
-        particle_batch<T> all;
-        for (auto& part : snaps[o]) all.append(part);
-        obs(want[first + o].t, static_cast<const particle_batch<T>&>(all));
-      }
-    };
-    if (steps == 0) {  // t1 = t0: the particles as they are
-      for (; next_obs < want.size(); ++next_obs) obs(want[next_obs].t, static_cast<const particle_batch<T>&>(out));
-      return;
+  }
+
+  // The observations not taken yet up to step end k_last; field_at(k): the
+  // bodies at step end k, from which a partial step's bodies are computed.
+  template <class FieldAt>
+  pass_observations take_observations(std::uint64_t k_last, FieldAt&& field_at) {
+    pass_observations p;
+    p.first = next_obs;
+    while (next_obs < requested.size() && requested[next_obs].k <= k_last) p.list.push_back(&requested[next_obs++]);
+    p.ghost.resize(p.list.size());
+    for (std::size_t o = 0; o < p.list.size(); ++o)
+      if (p.list[o]->partial != T(0)) ghost_field(field_at(p.list[o]->k), p.list[o]->k, p.list[o]->partial, p.ghost[o]);
+    p.snaps.assign(p.list.size(), std::vector<particle_batch<T>>(chunks.size()));
+    return p;
+  }
+
+  // A pass's observations, each from its chunks' parts, to the observer.
+  void deliver(auto& obs, pass_observations& p) {
+    for (std::size_t o = 0; o < p.snaps.size(); ++o) {
+      particle_batch<T> all;
+      for (auto& part : p.snaps[o]) all.append(part);
+      obs(requested[p.first + o].t, static_cast<const particle_batch<T>&>(all));
     }
-    // The opening half kick, and the observations at t0: done by each chunk
-    // at the start of the first segment's pass (one pass of the threads
-    // fewer per call: a pass cost a thread start, ~0.1 ms on the VMs of
-    // docs/wisdom_holman.md, "Threads and determinism", before the threads
-    // came from a pool, and still costs waking the pool's workers).
-    const T h1 = step_length(1);
-    if constexpr (own_planets) planets[0].open(h1);
-    const auto f0 = start.view(t0);
-    const std::size_t first0 = next_obs;
-    std::vector<const observation*> at0;
-    while (next_obs < want.size() && want[next_obs].k == 0) at0.push_back(&want[next_obs++]);
-    std::vector<std::vector<particle_batch<T>>> snaps0(at0.size(), std::vector<particle_batch<T>>(chunks.size()));
-    std::vector<field_storage> ghost0(at0.size());
-    for (std::size_t o = 0; o < at0.size(); ++o)
-      if (at0[o]->partial != T(0)) ghost_field(start, 0, at0[o]->partial, ghost0[o]);
-    const auto open_chunk = [&](std::size_t c) {
-      fill_chunk(c);
-      auto& ch = chunks[c];
-      wh.step_end_accelerations(f0, ch, false);
-      for (std::size_t o = 0; o < at0.size(); ++o) observe_chunk(f0, ch, T(0), *at0[o], ghost0[o], snaps0[o][c]);
-      wh.kick_in_place(f0, ch, h1 / T(2));
-    };
-    // Segments: the planets first, then the chunks; after the last step,
-    // each chunk back to heliocentric at the end (the planets' last field).
-    field_storage end;
-    for (std::uint64_t k0 = 0; k0 < steps;) {
-      const std::uint64_t k1 = std::min<std::uint64_t>(steps, k0 + wh.opt_.segment_steps);
-      std::vector<field_storage> fields(k1 - k0);  // fields[i]: the step end k0 + 1 + i
-      for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
-        auto& f = fields[k - k0 - 1];
-        if constexpr (own_planets) planets[0].step(step_length(k), k < steps ? step_length(k + 1) : T(0), k, f);
-        else field_at_step(k, f);
-      }
-      if (k1 == steps) {
-        if constexpr (own_planets) planets[0].field_now(end);
-        else end.position = {vec3<T>::Zero()}, end.velocity = {vec3<T>::Zero()};
-      }
-      const std::size_t first = next_obs;
-      std::vector<const observation*> seg_obs;
-      while (next_obs < want.size() && want[next_obs].k <= k1) seg_obs.push_back(&want[next_obs++]);
-      std::vector<field_storage> ghost(seg_obs.size());
-      for (std::size_t o = 0; o < seg_obs.size(); ++o)
-        if (seg_obs[o]->partial != T(0)) ghost_field(fields[seg_obs[o]->k - k0 - 1], seg_obs[o]->k, seg_obs[o]->partial, ghost[o]);
-      std::vector<std::vector<particle_batch<T>>> snaps(seg_obs.size(), std::vector<particle_batch<T>>(chunks.size()));
-      detail::run_dynamic(wh.opt_.threads, chunks.size(), [&](std::size_t c) {
-        if (k0 == 0) open_chunk(c);
-        run_chunk(chunks[c], fields, k0, k1, seg_obs, ghost, snaps, c);
-        if (k1 == steps) shift(chunks[c].p, vec3<T>(-end.position[0]), vec3<T>(-end.velocity[0]));
-      });
-      if (k0 == 0) observe_ready(snaps0, first0);
-      observe_ready(snaps, first);
-      k0 = k1;
+  }
+
+  // The bodies at step ends k0 + 1 .. k1 (the map's own planets stepped,
+  // or the ephemeris read); after the last step, their field in `end`.
+  std::vector<field_storage> planets_segment(std::uint64_t k0, std::uint64_t k1, field_storage& end) {
+    std::vector<field_storage> fields(k1 - k0);
+    for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
+      auto& f = fields[k - k0 - 1];
+      if constexpr (own_planets) planets[0].step(step_length(k), k < steps ? step_length(k + 1) : T(0), k, f);
+      else field_at_step(k, f);
     }
-    // Back to the caller's batch, in input order.
+    if (k1 == steps) {
+      if constexpr (own_planets) planets[0].field_now(end);
+      else end.position = {vec3<T>::Zero()}, end.velocity = {vec3<T>::Zero()};
+    }
+    return fields;
+  }
+
+  // Back to the caller's batch, in input order; the removals and counts.
+  void finish(std::size_t n) {
     particle_batch<T> result;
     result.reserve(n);
     std::vector<removal_record<T>> fresh;
@@ -702,8 +733,7 @@ struct wisdom_holman<System, Force, Removal>::run {
       fresh.insert(fresh.end(), ch.removed.begin(), ch.removed.end());
     }
     out = std::move(result);
-    detail::sort_removals(fresh, dir);
-    wh.removals_.insert(wh.removals_.end(), fresh.begin(), fresh.end());
+    wh.record_removals(std::move(fresh), dir);
     stats.steps = steps;
     if constexpr (own_planets) wh.system_ = planets[0].system(t1);
   }
@@ -712,10 +742,10 @@ struct wisdom_holman<System, Force, Removal>::run {
 
   // Moves a batch by (dr, dv): frame changes.
   static void shift(particle_batch<T>& b, const vec3<T>& dr, const vec3<T>& dv) {
-    T* q[6] = {b.x(), b.y(), b.z(), b.vx(), b.vy(), b.vz()};
+    T* component[6] = {b.x(), b.y(), b.z(), b.vx(), b.vy(), b.vz()};
     const T d[6] = {dr.x(), dr.y(), dr.z(), dv.x(), dv.y(), dv.z()};
     for (int k = 0; k < 6; ++k)
-      for (std::size_t i = 0; i < b.size(); ++i) q[k][i] += d[k];
+      for (std::size_t i = 0; i < b.size(); ++i) component[k][i] += d[k];
   }
 
   // The bodies at the observation time `partial` after step end k (whose field is f).
@@ -754,8 +784,8 @@ struct wisdom_holman<System, Force, Removal>::run {
     g.ax = ch.ax, g.ay = ch.ay, g.az = ch.az;
     if (half != T(0)) wh.kick_in_place(f, g, half);
     wh.kick_in_place(f, g, o.partial / T(2));
-    auto rep = wh.drift(g, o.partial, kepler_gm);
-    (void)rep;  // a failed drift leaves that particle where it was; the run removes it
+    auto drifted = wh.drift(g, o.partial, kepler_gm);
+    (void)drifted;  // a failed drift leaves that particle where it was; the run removes it
     const auto gf = ghost.view(o.t);
     wh.step_end_accelerations(gf, g, true);
     wh.heliocentric_kicked(gf, g, o.partial / T(2), snap);
@@ -769,13 +799,13 @@ struct wisdom_holman<System, Force, Removal>::run {
     for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
       const T hk = step_length(k), t = time_at(k);
       const auto field = fields[k - k0 - 1].view(t);
-      auto rep = wh.drift(c, hk, kepler_gm);
-      universal += rep.universal;
+      auto drifted = wh.drift(c, hk, kepler_gm);
+      universal += drifted.universal;
       wh.step_end_accelerations(field, c, true);
       const std::size_t n = c.p.size();
       c.cause.assign(n, removal_cause::none);
       c.body.assign(n, -1);
-      for (std::size_t i : rep.failed) c.cause[i] = removal_cause::solver_failure;
+      for (std::size_t i : drifted.failed) c.cause[i] = removal_cause::solver_failure;
       wh.removal_.flag(field, particle_view<T>::of(c.p), c.cause.data(), c.body.data());
       const std::size_t nremoved = detail::count_flagged(n, c.cause.data());
       for (; o < seg_obs.size() && seg_obs[o]->k == k; ++o) observe_chunk(field, c, hk / T(2), *seg_obs[o], ghost[o], snaps[o][ci]);

@@ -337,7 +337,7 @@ template <integrator I, class Observer = no_observer>
 checkpointed_run<double> run_distributed(I& integ, const particle_batch<double>& start, double t0, double t1,
                                          const checkpoint_plan<double>& plan, MPI_Comm comm = MPI_COMM_WORLD,
                                          Observer&& obs = Observer{}, results where = results::root) {
-  constexpr bool carries_planets = is_nbody_planets_v<typename I::system_type>;
+  constexpr bool carries_planets = I::carries_planets;
   constexpr const char* who = "keeler::mpi::run_distributed";
   const int me = rank(comm), p = size(comm);
   const keeler::detail::chunk_schedule sched(who, t0, t1, plan.chunk);

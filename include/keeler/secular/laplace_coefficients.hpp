@@ -31,6 +31,7 @@
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -134,7 +135,7 @@ T laplace_trapezoid(T s, int j, T alpha, int n) {
   constexpr T pi = std::numbers::pi_v<T>;
   constexpr T eps = std::numeric_limits<T>::epsilon();
   std::size_t N = 16;
-  while (N < std::size_t(4 * j + 16)) N *= 2;
+  while (N < 4 * std::size_t(std::max(j, 0)) + 16) N *= 2;
   compensated_sum<T> sum;
   sum.add(T(0.5) * (laplace_integrand(s, j, alpha, n, T(0)) + laplace_integrand(s, j, alpha, n, pi)));
   for (std::size_t k = 1; k < N; ++k) sum.add(laplace_integrand(s, j, alpha, n, pi * T(k) / T(N)));

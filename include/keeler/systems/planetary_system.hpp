@@ -1,4 +1,4 @@
-// keeler/forces/planetary_system.hpp — what a planetary system is: the star
+// keeler/systems/planetary_system.hpp — what a planetary system is: the star
 // and the massive bodies whose gravity the test particles feel, as every
 // integrator takes it (its first template parameter).
 //
@@ -7,7 +7,7 @@
 //    the origin, at rest; the frame's acceleration is the star's):
 //      fixed_orbit_planets  planets on fixed Kepler ellipses (the paper);
 //      planet_ephemeris     planets integrated together under their mutual
-//                           gravity, tabulated (integrate/planet_ephemeris.hpp);
+//                           gravity, tabulated (systems/planet_ephemeris.hpp);
 //  - nbody_planets: the star and planets at an epoch, to be integrated under
 //    their mutual gravity by the integrator that takes them: the
 //    Wisdom-Holman map integrates them with its own map, Bulirsch-Stoer
@@ -27,11 +27,11 @@
 //   | s.covers(t0, t1)                         | whether the bodies are known over [t0, t1]   |
 #pragma once
 
+#include <keeler/core/body_field.hpp>
 #include <keeler/core/config.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
 #include <keeler/core/vector.hpp>
-#include <keeler/forces/force.hpp>
 
 #include <cmath>
 #include <concepts>

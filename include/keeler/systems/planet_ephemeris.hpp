@@ -1,6 +1,6 @@
-// keeler/integrate/planet_ephemeris.hpp — planets that move under their
+// keeler/systems/planet_ephemeris.hpp — planets that move under their
 // mutual gravity, integrated once and tabulated, so that test particles can
-// see them at any time (an ephemeris: forces/planetary_system.hpp).
+// see them at any time (an ephemeris: systems/planetary_system.hpp).
 //
 // The star and planets (nbody_planets) are integrated as an N-body problem
 // of point masses in the barycentric frame,
@@ -11,14 +11,14 @@
 // through the 8 Chebyshev nodes of the piece, where it samples every planet's
 // heliocentric position, velocity and 1/r^3, and through 8 check points
 // between them; each planet's piece is the degree-7 interpolant at the nodes
-// (forces/detail/piecewise_table.hpp, as for fixed orbits). L starts at
+// (systems/detail/piecewise_table.hpp, as for fixed orbits). L starts at
 // (shortest orbital time scale) / pieces_per_orbit and halves until the
 // table matches the integration at the check points to `tolerance` (1e-14
 // relative to |r|, |v| and r^-3; 64 pieces suffice for Jupiter-Saturn and
 // for the Fomalhaut planets). The integration's own step is at most
 // (shortest time scale) / steps_per_orbit, the time scale of planet j being
 // P_j (1 - e_j)^(3/2) (its periapsis passage), so that its truncation error
-// per step stays below round-off (tests/integrate/planet_ephemeris.test.cpp
+// per step stays below round-off (tests/systems/planet_ephemeris.test.cpp
 // measures what that gives: energy and angular momentum, and a run at half
 // the step).
 //
@@ -28,13 +28,13 @@
 // and velocities (512 bytes), ~32 KB per planet per orbit at 64 pieces.
 #pragma once
 
+#include <keeler/core/body_field.hpp>
 #include <keeler/core/config.hpp>
 #include <keeler/core/detail/lane_select.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
-#include <keeler/forces/detail/piecewise_table.hpp>
-#include <keeler/forces/force.hpp>
-#include <keeler/forces/planetary_system.hpp>
+#include <keeler/systems/detail/piecewise_table.hpp>
+#include <keeler/systems/planetary_system.hpp>
 
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 
@@ -97,7 +97,7 @@ class planet_ephemeris {
     }
   }
 
-  // ---- the ephemeris interface (forces/planetary_system.hpp) ----
+  // ---- the ephemeris interface (systems/planetary_system.hpp) ----
   T gm_star() const noexcept { return system_.gm_star(); }
   std::size_t planets() const noexcept { return system_.planets(); }
   T planet_gm(std::size_t j) const { return system_.planet_gm(j); }

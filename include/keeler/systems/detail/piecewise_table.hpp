@@ -1,4 +1,4 @@
-// keeler/forces/detail/piecewise_table.hpp — a body's motion as a table of
+// keeler/systems/detail/piecewise_table.hpp — a body's motion as a table of
 // polynomial pieces, shared by the planetary systems that tabulate their
 // planets (fixed_orbit_planets, planet_ephemeris).
 //
@@ -112,8 +112,8 @@ class piecewise_table {
   /// (GCC >= 12 and Clang: __builtin_shufflevector on 4-double vectors).
   /// Not Eigen's transposeInPlace: for a fixed 4x4 matrix it swaps elements
   /// one by one through memory, and the vector loads right after those
-  /// scalar stores stall on store forwarding: 35% of the samples in a
-  /// profile of Bulirsch-Stoer on an AVX-512 Zen 5 (docs/bulirsch_stoer.md).
+  /// scalar stores stall on store forwarding (Bulirsch-Stoer's hottest
+  /// spot before this).
   static void store_transposed(const four* v, T* a, T* b, T* c, T* d) {
 #if defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 12)
     if constexpr (std::is_same_v<T, double>) {

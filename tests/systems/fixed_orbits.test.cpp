@@ -1,4 +1,4 @@
-#include <keeler/forces/fixed_orbits.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 
 #include "support/anchors_system.hpp"
 #include "test_helpers.hpp"
@@ -28,7 +28,7 @@ TEST_CASE("fixed-orbit planets: positions, indirect term and Hill radius", "[fix
     sys.field_at(t, f);
     worst = std::max({worst, keeler_test::rel_err(f.position[1], k.r), keeler_test::rel_err(f.velocity[1], k.v)});
   }
-  WARN("fixed orbit from the table vs the Kepler drift: worst relative difference " << worst);
+  INFO("fixed orbit from the table vs the Kepler drift: worst relative difference " << worst);
   CHECK(worst < 1e-13);
   sys.field_at(1234.5, f);
   // The star's acceleration G m r_p / r_p^3.
@@ -66,7 +66,7 @@ TEST_CASE("fixed-orbit table: eccentric planets get more pieces, same accuracy",
       const double rn = k.r.norm();
       worst_r3 = std::max(worst_r3, std::abs(r3 * rn * rn * rn - 1));
     }
-    WARN("fixed-orbit table, e = " << e << ": " << sys.table_segments(0) << " pieces, own check "
+    INFO("fixed-orbit table, e = " << e << ": " << sys.table_segments(0) << " pieces, own check "
          << sys.table_error(0) << ", vs the elements at time t " << worst << " (1/r^3: " << worst_r3 << ")");
     CHECK(sys.table_error(0) <= keeler::fixed_orbit_planets<>::table_tolerance);
     const double bound = 3e-15 * n * 1000 / ((1 - e) * (1 - e));

@@ -1,13 +1,12 @@
-// keeler/core/detail/parallel.hpp — the thread helpers: run a function on
+// keeler/parallel/thread_pool.hpp — the thread helpers: run a function on
 // n threads (the calling thread is one of them), or n pieces of work on a
 // few threads that take the next piece as they finish one, and forward the
 // first exception any of them threw.
 //
 // The threads other than the caller's come from one pool per process,
-// started on first use and kept: starting a thread for each pass cost
-// ~0.1 ms, and on the virtual machines of docs/wisdom_holman.md ("Threads
-// and determinism") an idle core sometimes took 0.6 ms to run a new thread
-// at all. A worker that has just run a piece spins for pool_spin_time
+// started on first use and kept: starting a thread for each pass costs
+// more than a short pass, and a new thread may start late, after the
+// caller has done its own piece and taken the others too. A worker that has just run a piece spins for pool_spin_time
 // before it sleeps, as OpenMP runtimes do by default, so that a pass after
 // a short serial part (the planets of the map's next segment) finds it
 // awake; it does not spin when the process may use fewer cores than the

@@ -1,8 +1,8 @@
-#include <keeler/integrate/planet_ephemeris.hpp>
+#include <keeler/systems/planet_ephemeris.hpp>
 
-#include <keeler/forces/fixed_orbits.hpp>
 #include <keeler/integrate/bulirsch_stoer.hpp>
 #include <keeler/integrate/wisdom_holman.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 
 #include "support/anchors_system.hpp"
 #include "test_helpers.hpp"
@@ -56,7 +56,7 @@ TEST_CASE("ephemeris of one planet: its Kepler orbit", "[planet_ephemeris]") {
     eph.field_at(t, a), kepler.field_at(t, b);
     worst = std::max({worst, rel_err(a.position[1], b.position[1]), rel_err(a.velocity[1], b.velocity[1])});
   }
-  WARN("one planet, 14 orbits: ephemeris vs Kepler orbit " << worst << "; " << eph.pieces() << " pieces of "
+  INFO("one planet, 14 orbits: ephemeris vs Kepler orbit " << worst << "; " << eph.pieces() << " pieces of "
        << eph.piece_length() << " yr, table error " << eph.table_error());
   CHECK(worst < 5e-12);
   CHECK(eph.table_error() <= 1e-14);
@@ -70,7 +70,7 @@ TEST_CASE("Jupiter-Saturn ephemeris: table, integration, energy and angular mome
   const keeler::planet_ephemeris<> eph(js, 0.0, span);
   // 1. The table against the integration it was made from, between its
   // nodes (checked while building): <= 1e-13 asked, relative to |r|, |v|.
-  WARN("Jupiter-Saturn over " << span << " yr: " << eph.pieces() << " pieces of " << eph.piece_length()
+  INFO("Jupiter-Saturn over " << span << " yr: " << eph.pieces() << " pieces of " << eph.piece_length()
        << " yr, " << eph.bytes() / 1e6 << " MB, table error " << eph.table_error() << ", step <= " << eph.max_step() << " yr");
   CHECK(eph.table_error() <= 1e-13);
   // 2. Against an independent integration to times between the nodes: the
@@ -112,7 +112,7 @@ TEST_CASE("Jupiter-Saturn ephemeris: table, integration, energy and angular mome
       worst = std::max(worst, rel_err(fld.position[j], rj));
     }
     const double envelope = keeler_test::eps<double> * n_j * t * std::sqrt(t / h);
-    WARN("t = " << t << " yr: table vs an independent integration at half the step " << worst << " (round-off envelope "
+    INFO("t = " << t << " yr: table vs an independent integration at half the step " << worst << " (round-off envelope "
          << envelope << ")");
     CHECK(worst < std::max(10 * envelope, 1e-14));
   }
@@ -125,7 +125,7 @@ TEST_CASE("Jupiter-Saturn ephemeris: table, integration, energy and angular mome
     de = std::max(de, std::abs(b.energy() / e0 - 1));
     dl = std::max(dl, rel_err(b.angular_momentum(), l0));
   }
-  WARN("energy " << de << ", angular momentum " << dl << " (largest relative change over the span)");
+  INFO("energy " << de << ", angular momentum " << dl << " (largest relative change over the span)");
   CHECK(de < 1e-12);
   CHECK(dl < 1e-12);
   // 4. The interaction is there: Saturn moves Jupiter away from its
@@ -135,7 +135,7 @@ TEST_CASE("Jupiter-Saturn ephemeris: table, integration, energy and angular mome
   kepler.field_at(1000.0, k);
   eph.field_at(1000.0, fld);
   const double off = rel_err(fld.position[1], k.position[1]);
-  WARN("Jupiter after 1000 yr: interacting vs two-body " << off);
+  INFO("Jupiter after 1000 yr: interacting vs two-body " << off);
   CHECK(off > 1e-4);
 }
 
@@ -189,7 +189,7 @@ TEST_CASE("dust around interacting planets: Bulirsch-Stoer on the ephemeris agre
     return diff(w, ref);
   };
   const double d20 = wh_diff(p_j / 20), d40 = wh_diff(p_j / 40), dk = diff(kep, ref);
-  WARN("30-45 au, 5000 yr: WH vs BS on the ephemeris " << d20 << " at P_J/20, " << d40 << " at P_J/40 (ratio "
+  INFO("30-45 au, 5000 yr: WH vs BS on the ephemeris " << d20 << " at P_J/20, " << d40 << " at P_J/40 (ratio "
        << d20 / d40 << "); fixed Kepler orbits vs the ephemeris " << dk);
   CHECK(d20 / d40 == Approx(4).epsilon(0.1));
   CHECK(dk > 10 * d40);

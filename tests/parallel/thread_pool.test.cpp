@@ -1,8 +1,8 @@
-// The thread helpers (core/detail/parallel.hpp): every piece of work runs
+// The thread helpers (parallel/thread_pool.hpp): every piece of work runs
 // exactly once, on the threads the contract names, the lowest piece's
 // exception comes back, and a pass started while the pool is in use (from
 // inside a pass, or from several threads at once) still completes.
-#include <keeler/core/detail/parallel.hpp>
+#include <keeler/parallel/thread_pool.hpp>
 
 #include <catch2/catch.hpp>
 

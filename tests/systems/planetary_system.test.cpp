@@ -1,7 +1,7 @@
-#include <keeler/forces/planetary_system.hpp>
+#include <keeler/systems/planetary_system.hpp>
 
-#include <keeler/forces/fixed_orbits.hpp>
-#include <keeler/integrate/planet_ephemeris.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
+#include <keeler/systems/planet_ephemeris.hpp>
 
 #include "test_helpers.hpp"
 

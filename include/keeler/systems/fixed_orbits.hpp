@@ -1,4 +1,4 @@
-// keeler/forces/fixed_orbits.hpp — planets on fixed Keplerian orbits,
+// keeler/systems/fixed_orbits.hpp — planets on fixed Keplerian orbits,
 // evaluated analytically at any time, as the body field seen by test
 // particles in the heliocentric frame.
 //
@@ -13,7 +13,7 @@
 // heliocentric acceleration. Hill radii (m / 3 M_star)^(1/3) a_j use the
 // planets' fixed semimajor axes.
 //
-// The table (forces/detail/piecewise_table.hpp): the orbit's period is cut
+// The table (systems/detail/piecewise_table.hpp): the orbit's period is cut
 // into S equal pieces of mean anomaly; on each, every component (x, y, z,
 // 1/r^3 and vx, vy, vz) is the degree-7 Chebyshev interpolant at the
 // Chebyshev nodes of the exact Kepler solution, stored in the power basis of
@@ -28,13 +28,13 @@
 #pragma once
 
 #include <keeler/core/anomaly.hpp>
+#include <keeler/core/body_field.hpp>
 #include <keeler/core/config.hpp>
 #include <keeler/core/detail/lane_select.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
-#include <keeler/forces/detail/piecewise_table.hpp>
-#include <keeler/forces/force.hpp>
-#include <keeler/forces/planetary_system.hpp>
+#include <keeler/systems/detail/piecewise_table.hpp>
+#include <keeler/systems/planetary_system.hpp>
 
 #include <algorithm>
 #include <array>
