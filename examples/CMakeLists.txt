@@ -23,7 +23,7 @@ if(KEELER_WITH_MPI)
   target_link_libraries(fomalhaut_mpi PRIVATE keeler::mpi keeler_project_options)
 endif()
 
-# Small programs of DESIGN.md: one planet and a belt, a blow-out grain.
+# Small programs: a Kepler orbit, one planet and a belt, a blow-out grain.
 add_executable(planet_belt planet_belt.cpp)
 target_link_libraries(planet_belt PRIVATE keeler::keeler keeler_project_options)
 add_executable(blowout_grain blowout_grain.cpp)

@@ -113,7 +113,7 @@ class config_file {
       fail(key + " is missing (one of " + list + ")");
     }
     if (!n->is_string()) fail(key + " must be one of " + list);
-    const std::string v = *n->value<std::string>();
+    std::string v = *n->value<std::string>();
     for (const auto& c : choices)
       if (v == c) return v;
     fail(key + " = \"" + v + "\" must be one of " + list);

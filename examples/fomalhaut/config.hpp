@@ -50,14 +50,15 @@ inline std::set<std::string> config_keys() {
   return k;
 }
 
-/// Reads a run's file; threads, when the file does not set them: all cores.
-inline run_config read_config(const fs::path& file, unsigned default_threads = 1) {
-  keeler_examples::config_file c(file, config_keys());
-  run_config r;
-  r.name = file.stem().string();
+namespace detail {
+
+/// The run's settings (and whether it calibrates) from the file, the
+/// paper's where it is silent; returns belt.a_min (each model's default
+/// start of the belt).
+inline double read_settings(keeler_examples::config_file& c, run_config& r, unsigned default_threads) {
   settings& s = r.s;
   const settings paper;  // the defaults: the paper's
-  const double inf = HUGE_VAL, two_pi = 2 * std::numbers::pi;
+  const double inf = HUGE_VAL;
   s.m_star = c.number("star.mass", 0, 1e3, "must be in (0, 1000] (M_sun)", paper.m_star, true);
   s.particles = std::size_t(c.whole("belt.particles", 1, 1e8, "must be a whole number from 1 to 10^8", double(paper.particles)));
   const double belt_a_min = c.number("belt.a_min", 0, inf, "must be > 0 (au)", 120.0, true);
@@ -99,59 +100,82 @@ inline run_config read_config(const fs::path& file, unsigned default_threads = 1
   for (double f : s.tcol_factors) has_one |= f == 1.0;
   if (!has_one) c.reject("experiments.tcol_factors must contain 1 (Step 2's t_col, against which the others are compared)");
   s.releases = int(c.whole("experiments.releases", 1, 1000, "must be a whole number from 1 to 1000", double(paper.releases)));
-  auto& cal = r.calibration;
+  return belt_a_min;
+}
+
+/// The [calibration] table.
+inline void read_calibration(keeler_examples::config_file& c, calibration_options& cal) {
   cal.seeds = int(c.whole("calibration.seeds", 1, 100, "must be a whole number from 1 to 100", double(cal.seeds)));
   cal.step = c.number("calibration.step", 0, 100, "must be in (0, 100] (au)", cal.step, true);
   cal.tolerance = c.number("calibration.tolerance", 0, 10, "must be in (0, 10] (au)", cal.tolerance, true);
   cal.bootstrap = int(c.whole("calibration.bootstrap", 0, 10000, "must be a whole number from 0 to 10000", double(cal.bootstrap)));
   cal.rule_only = c.choice("calibration.e_pl", {"table", "rule"}, "table") == "rule";
+}
 
+/// The [[model]] i: its planets (the first defines the frame), its belt and
+/// its experiments; Table 1's numbers where it is one of the paper's models.
+inline model read_model(keeler_examples::config_file& c, std::size_t i, const settings& s, double belt_a_min) {
+  const double inf = HUGE_VAL, two_pi = 2 * std::numbers::pi;
+  const std::string key = "model[" + std::to_string(i) + "]";
+  const std::size_t np = c.entries(key + ".planets");
+  if (np == 0) c.reject(key + ".planets is missing (a list of planets, the first as {mass = ..., a = ...})");
+  model m{};
+  std::vector<double> as;
+  for (std::size_t j = 0; j < np; ++j) {
+    const std::string pk = key + ".planets[" + std::to_string(j) + "]";
+    const double mass = c.number(pk + ".mass", 0, 1e5, "must be in (0, 10^5] (M_J)", std::nullopt, true);
+    const double a = c.number(pk + ".a", 0, inf, "must be > 0 (au)", std::nullopt, true);
+    for (double other : as)
+      if (other == a) c.reject(pk + ".a = " + std::to_string(a) + " must differ from the other planets' (au)");
+    as.push_back(a);
+    if (j == 0) {
+      for (const char* angle : {"inc", "Omega", "varpi", "M"})
+        if (c.has(pk + "." + angle))
+          c.reject(pk + "." + angle + " must not be given: the first planet defines the frame (in the reference "
+                   "plane, varpi = 0, at periastron at t = 0); give the other planets' angles relative to it");
+      m.m_pl_mj = mass, m.a_pl = a;
+      // e missing: eq. (ll)'s rule (e_forced = edge.rule_e_forced at edge.rule_a).
+      m.e_pl_table = c.has(pk + ".e") ? c.number(pk + ".e", 0, 0.99, "must be in [0, 0.99]")
+                                       : e_pl_from_rule(m, s);
+    } else {
+      planet_spec p;
+      p.m_mj = mass, p.a = a;
+      p.e = c.number(pk + ".e", 0, 0.99, "must be in [0, 0.99]", 0.0);
+      p.inc = c.number(pk + ".inc", 0, std::numbers::pi / 2, "must be in [0, pi/2] (rad)", 0.0);
+      p.Omega = c.number(pk + ".Omega", -two_pi, two_pi, "must be in [-2 pi, 2 pi] (rad)", 0.0);
+      p.varpi = c.number(pk + ".varpi", -two_pi, two_pi, "must be in [-2 pi, 2 pi] (rad)", 0.0);
+      p.M = c.number(pk + ".M", -two_pi, two_pi, "must be in [-2 pi, 2 pi] (rad)", 0.0);
+      m.others.push_back(p);
+    }
+  }
+  m.a_min = c.number(key + ".belt_a_min", 0, s.a_max, "must be in (0, belt.a_max) (au)", belt_a_min, true);
+  if (!(m.a_min < s.a_max)) c.reject(key + ".belt_a_min must be below belt.a_max");
+  m.name = c.text(key + ".name", "");
+  m.fig8_cut = c.number(key + ".fig8_cut", s.grid_a0, s.grid_a1, "must lie on the grid (au)",
+                        std::numeric_limits<double>::quiet_NaN());
+  m.tcol = c.flag(key + ".tcol", false);
+  m.resonant = c.flag(key + ".resonant", false);
+  if (const model* t = table1_row(m)) m.survivors_paper = t->survivors_paper, m.grains_paper = t->grains_paper;
+  return m;
+}
+
+}  // namespace detail
+
+/// Reads a run's file; threads, when the file does not set them: all cores.
+inline run_config read_config(const fs::path& file, unsigned default_threads = 1) {
+  keeler_examples::config_file c(file, config_keys());
+  run_config r;
+  r.name = file.stem().string();
+  const double belt_a_min = detail::read_settings(c, r, default_threads);
+  detail::read_calibration(c, r.calibration);
   const std::size_t n = c.entries("model");
   if (n == 0) c.reject("model is missing (at least one [[model]] with its planets)");
   std::set<std::string> names;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string key = "model[" + std::to_string(i) + "]";
-    const std::size_t np = c.entries(key + ".planets");
-    if (np == 0) c.reject(key + ".planets is missing (a list of planets, the first as {mass = ..., a = ...})");
-    model m{};
-    std::vector<double> as;
-    for (std::size_t j = 0; j < np; ++j) {
-      const std::string pk = key + ".planets[" + std::to_string(j) + "]";
-      const double mass = c.number(pk + ".mass", 0, 1e5, "must be in (0, 10^5] (M_J)", std::nullopt, true);
-      const double a = c.number(pk + ".a", 0, inf, "must be > 0 (au)", std::nullopt, true);
-      for (double other : as)
-        if (other == a) c.reject(pk + ".a = " + std::to_string(a) + " must differ from the other planets' (au)");
-      as.push_back(a);
-      if (j == 0) {
-        for (const char* angle : {"inc", "Omega", "varpi", "M"})
-          if (c.has(pk + "." + angle))
-            c.reject(pk + "." + angle + " must not be given: the first planet defines the frame (in the reference "
-                     "plane, varpi = 0, at periastron at t = 0); give the other planets' angles relative to it");
-        m.m_pl_mj = mass, m.a_pl = a;
-        // e missing: eq. (ll)'s rule (e_forced = edge.rule_e_forced at edge.rule_a).
-        m.e_pl_table = c.has(pk + ".e") ? c.number(pk + ".e", 0, 0.99, "must be in [0, 0.99]")
-                                         : e_pl_from_rule(m, s);
-      } else {
-        planet_spec p;
-        p.m_mj = mass, p.a = a;
-        p.e = c.number(pk + ".e", 0, 0.99, "must be in [0, 0.99]", 0.0);
-        p.inc = c.number(pk + ".inc", 0, std::numbers::pi / 2, "must be in [0, pi/2] (rad)", 0.0);
-        p.Omega = c.number(pk + ".Omega", -two_pi, two_pi, "must be in [-2 pi, 2 pi] (rad)", 0.0);
-        p.varpi = c.number(pk + ".varpi", -two_pi, two_pi, "must be in [-2 pi, 2 pi] (rad)", 0.0);
-        p.M = c.number(pk + ".M", -two_pi, two_pi, "must be in [-2 pi, 2 pi] (rad)", 0.0);
-        m.others.push_back(p);
-      }
-    }
-    m.a_min = c.number(key + ".belt_a_min", 0, s.a_max, "must be in (0, belt.a_max) (au)", belt_a_min, true);
-    if (!(m.a_min < s.a_max)) c.reject(key + ".belt_a_min must be below belt.a_max");
-    m.name = c.text(key + ".name", "");
-    m.fig8_cut = c.number(key + ".fig8_cut", s.grid_a0, s.grid_a1, "must lie on the grid (au)",
-                          std::numeric_limits<double>::quiet_NaN());
-    m.tcol = c.flag(key + ".tcol", false);
-    m.resonant = c.flag(key + ".resonant", false);
-    if (const model* t = table1_row(m)) m.survivors_paper = t->survivors_paper, m.grains_paper = t->grains_paper;
+    const model m = detail::read_model(c, i, r.s, belt_a_min);
     if (!names.insert(model_name(m)).second)
-      c.reject(key + ": a second model named '" + model_name(m) + "' (give each its own name = \"...\")");
+      c.reject("model[" + std::to_string(i) + "]: a second model named '" + model_name(m) +
+               "' (give each its own name = \"...\")");
     r.models.push_back(m);
   }
   return r;

@@ -211,7 +211,7 @@ inline std::string run_model(const settings& s, const model& m, const fs::path& 
   const double mu = gm_planet(m) / gm_star(s);
   // The chaotic zone's width in units of mu^(2/7) a_pl (the paper's eq. mine).
   const double coefficient = (a_q05 - m.a_pl) / (std::pow(mu, 2.0 / 7.0) * m.a_pl);
-  const std::string row = row_start(m) + "ok," + std::to_string(p.size()) + "," + std::to_string(hill) + "," +
+  std::string row = row_start(m) + "ok," + std::to_string(p.size()) + "," + std::to_string(hill) + "," +
                           std::to_string(far) + "," + num(double(p.size()) / double(s.particles)) + "," + num(a_min) +
                           "," + num(a_q05) + "," + num(coefficient) + ",";
   keeler::replace_file((dir / "result.csv").string(), "survey: model result",

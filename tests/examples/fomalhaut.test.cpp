@@ -109,7 +109,7 @@ TEST_CASE("Fomalhaut Steps 1-4 at small scale: the 1 M_J planet puts the edge at
     profiles.push_back({betas[k], fomalhaut::surface_density(s, grains)});
   }
   const auto edge = fomalhaut::measure_edge(m, s, keeler::optical_depth(profiles, s.q));
-  WARN("small-scale 1 M_J run: " << s1.survivors.size() << " of 2000 stable after 1e6 yr; a_half = "
+  INFO("small-scale 1 M_J run: " << s1.survivors.size() << " of 2000 stable after 1e6 yr; a_half = "
        << edge.tau.a_half << " au, peak at " << edge.tau.a_peak << " au, delta = " << edge.tau.delta
        << ", coefficient " << edge.coefficient);
   CHECK(std::abs(edge.tau.a_half - 133.0) < 1.5);
@@ -176,7 +176,7 @@ TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull
     moved.push_back(std::abs(mean1[i] - keeler::elements_from_state(t1.survivors.state(i), fomalhaut::gm_star(s)).a));
   std::sort(moved.begin(), moved.end());
   const double median = moved[moved.size() / 2];
-  WARN("1 M_J: median |<a> - a(t_age)| of " << moved.size() << " survivors: " << median << " au, largest "
+  INFO("1 M_J: median |<a> - a(t_age)| of " << moved.size() << " survivors: " << median << " au, largest "
        << moved.back());
   CHECK(median < 0.5);
   CHECK(median > 1e-3);  // the planet's pull is there

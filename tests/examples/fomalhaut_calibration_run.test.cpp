@@ -24,10 +24,10 @@ TEST_CASE("Fomalhaut calibration at small scale lands on Table 1's a_pl for 1 M_
   c.guess = 111.0;
   const auto r = fomalhaut::calibrate_model(m, s, keeler_test::fresh_temp_dir("fomalhaut_calibration"), c);
   for (const auto& x : r.trials)
-    WARN("a_pl " << x.a_pl << " au, e_pl " << x.e_pl << ": " << x.survivors << " parents, a_half " << x.a_half << " +- "
+    INFO("a_pl " << x.a_pl << " au, e_pl " << x.e_pl << ": " << x.survivors << " parents, a_half " << x.a_half << " +- "
                  << x.a_half_sd);
   const double sigma = std::hypot(r.a_pl_sd, 0.25 / std::sqrt(3.0));
-  WARN("a_pl = " << r.a_pl << " +- " << r.a_pl_sd << " au (bracket " << r.lo << "-" << r.hi << "), " << r.trials.size()
+  INFO("a_pl = " << r.a_pl << " +- " << r.a_pl_sd << " au (bracket " << r.lo << "-" << r.hi << "), " << r.trials.size()
                  << " evaluations");
   CHECK(r.a_pl_sd > 0.05);  // 1000 parents cannot pin the edge better
   CHECK(r.a_pl_sd < 0.6);

@@ -204,7 +204,7 @@ TEST_CASE("Fomalhaut two_planets.toml end to end at small scale: the edge lies b
   const auto e = fomalhaut::edge_of(m, s, dir);
   const double mu = m.m_pl_mj * keeler::constants::jupiter_mass / s.m_star;
   const double zone = m.a_pl * (1 + 2 * std::pow(mu, 2.0 / 7.0));
-  WARN("two planets: " << e.survivors << " of 300 parents stable; a_half " << e.a_half << " au; zone edge " << zone);
+  INFO("two planets: " << e.survivors << " of 300 parents stable; a_half " << e.a_half << " au; zone edge " << zone);
   CHECK(e.a_half > zone);
   CHECK(e.a_half < 50.0);
 }

@@ -1,0 +1,374 @@
+// examples/fomalhaut/report.md's writer: the run's results beside the paper's
+// (Table 1, the text's numbers, the figures' captions), one function per
+// table, and summary.csv. Every number in the report is computed here from
+// the models' results (run_model.hpp).
+#pragma once
+
+#include "run_model.hpp"
+#include "text.hpp"
+
+#include <keeler/keeler.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fomalhaut {
+namespace report {
+
+using results = std::vector<model_result>;
+
+/// summary.csv: a row per model.
+inline void write_summary_csv(const fs::path& out, const settings& s, const results& rs) {
+  keeler::csv_table t;
+  t.names = {"m_pl_mj", "a_pl", "e_pl_used", "e_pl_table", "e_pl_rule", "survivors", "survivors_paper"};
+  const auto& betas = s.betas;
+  for (double b : betas) t.names.push_back(fmt(b, "grains_beta%g"));
+  for (const char* n : {"a_half", "a_peak", "delta", "coefficient", "hill_separation", "apocentre",
+                        "inclination_raised", "seconds_step1", "seconds_step2"})
+    t.names.push_back(n);
+  t.columns.assign(t.names.size(), {});
+  for (const auto& r : rs) {
+    std::vector<double> row = {r.m.m_pl_mj, r.m.a_pl, r.e_pl_used, r.m.e_pl_table, r.e_pl_rule,
+                               double(r.survivors), double(r.m.survivors_paper)};
+    for (auto n : r.grains) row.push_back(double(n));
+    for (double v : {r.edge.tau.a_half, r.edge.tau.a_peak, r.edge.tau.delta, r.edge.coefficient,
+                     r.edge.hill_separation, r.edge.apocentre, r.inclination_raised, r.t_step1, r.t_step2})
+      row.push_back(v);
+    for (std::size_t q = 0; q < row.size(); ++q) t.columns[q].push_back(row[q]);
+  }
+  keeler::write_csv((out / "summary.csv").string(), t);
+}
+
+/// The report's title, the run's settings and its models.
+inline void header(std::ostringstream& md, const std::string& preset, const fs::path& config, const settings& s,
+                   const results& rs) {
+  md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, run `" << preset << "` (" << config.lexically_proximate(fs::current_path()).string() << ")\n\n"
+     << "N_tp(0) = " << s.particles << ", t_age = " << s.t_age << " yr, t_col = " << s.t_col
+     << " yr, dt = " << fmt(s.dt / keeler::constants::day, "%g") << " d, BS eps = " << s.eps << ", seed " << s.seed << ", e_pl from "
+     << (s.use_table_e_pl ? "the run's file (Table 1 for the paper)" : "eq. (ll)'s rule") << ", Hill sphere checked "
+     << (s.hill_within_step ? "along each step's track" : "at step ends") << ".\n\n";
+  md << "Models (their output directories):";
+  for (const auto& r : rs) {
+    md << " `" << model_name(r.m) << "` (" << r.m.m_pl_mj << " M_J at " << r.m.a_pl << " au, e " << r.e_pl_used;
+    for (const auto& p : r.m.others) md << "; " << p.m_mj << " M_J at " << p.a << " au, e " << p.e << ", varpi " << p.varpi;
+    md << ")" << (&r == &rs.back() ? ".\n\n" : ",");
+  }
+  if (s.particles != 10000 || s.t_age != 1e8 || s.t_col != 1e5)
+    md << "**Not the paper's setup** (10^4 parents, 10^8 yr, t_col = 10^5 yr): the counts and edges below "
+          "are not comparable with Table 1's.\n\n";
+}
+
+/// Table 1: stable parents and grains per beta, ours beside the paper's.
+inline void table1(std::ostringstream& md, const results& rs) {
+  md
+     << "| M_pl (M_J) | a_pl (au) | e_pl Table 1 | e_pl eq. (ll) | stable parents, paper | ours |"
+        " grains per beta 0 ... 0.4, paper | ours |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs) {
+    md << "| " << r.m.m_pl_mj << " | " << r.m.a_pl << " | " << r.m.e_pl_table << " | " << fmt(r.e_pl_rule, "%.4f")
+       << " | " << (r.m.survivors_paper >= 0 ? std::to_string(r.m.survivors_paper) : std::string("—")) << " | "
+       << r.survivors << " | ";
+    for (std::size_t k = 0; k < r.m.grains_paper.size(); ++k) md << (k ? ", " : "") << r.m.grains_paper[k];
+    if (r.m.grains_paper.empty()) md << "—";
+    md << " | ";
+    for (std::size_t k = 0; k < r.grains.size(); ++k) md << (k ? ", " : "") << r.grains[k];
+    md << " |\n";
+  }
+}
+
+/// Step 4: the inner edge and what the paper derives from it.
+inline void edge_table(std::ostringstream& md, const results& rs) {
+  md << "\n| M_pl (M_J) | half-maximum radius (au; paper 133) | peak (au) | delta (paper 0.034 for <= 1 M_J) |"
+        " (a_half - a_pl)/(mu^(2/7) a_pl) (paper 2.0 +- 6%) | (a_half - a_pl)/R_H (paper 3.7-4.5) |"
+        " apocentre a_pl(1+e_pl) (au) | parents with i raised > 0.0025 (paper < 10%) |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs)
+    md << "| " << r.m.m_pl_mj << " | " << fmt(r.edge.tau.a_half, "%.2f") << " | " << fmt(r.edge.tau.a_peak, "%.2f")
+       << " | " << fmt(r.edge.tau.delta, "%.3f") << " | " << fmt(r.edge.coefficient, "%.3f") << " | "
+       << fmt(r.edge.hill_separation, "%.2f") << " | " << fmt(r.edge.apocentre, "%.1f") << " | "
+       << fmt(100 * r.inclination_raised, "%.1f") << "% |\n";
+}
+
+/// Figs. 5 and 7: time-averaged semimajor axes, inclinations, resonances.
+inline void averaged_a_table(std::ostringstream& md, const settings& s, const results& rs) {
+  md << "\nTime-averaged semimajor axes <a> of the stable parents over " << s.t_window
+     << " yr after t_age (Fig. 5) and their inclination changes (Fig. 7). A resonance p:q is listed as a gap when "
+        "the parents within 0.15 au of it number less than half of what the band within 1 au of it predicts "
+        "(at least 3 expected), as occupied when more than 1.5 times; count / expected in brackets "
+        "(`M<mass>/resonances.csv` has all).\n\n"
+        "| M_pl (M_J) | chaotic zone edge a_pl (1 + 2 mu^(2/7)) (au) | survivors with <a> inside it (paper: none) |"
+        " i raised > 0.0025 (paper < 10%) | <a> in 132-133.1 au: parents, raised (paper: 10% for 1 M_J) |"
+        " gaps at resonances (paper: gaps at MMRs) | occupied resonances |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs) {
+    std::string gaps, full;
+    for (const auto& x : r.resonances) {
+      if (x.expected < 3) continue;
+      const double ratio = x.count / x.expected;
+      const std::string item = std::to_string(x.p) + ":" + std::to_string(x.q) + " at " + fmt(x.a, "%.1f") +
+                               " au (" + fmt(x.count, "%.0f") + "/" + fmt(x.expected, "%.1f") + ")";
+      if (ratio < 0.5) gaps += (gaps.empty() ? "" : ", ") + item;
+      if (ratio > 1.5) full += (full.empty() ? "" : ", ") + item;
+    }
+    md << "| " << r.m.m_pl_mj << " | " << fmt(r.zone_edge, "%.1f") << " | " << fmt(100 * r.inside_zone, "%.1f")
+       << "% | " << fmt(100 * r.inclination_raised, "%.1f") << "% | " << r.near_edge << ", "
+       << fmt(100 * r.near_edge_raised, "%.1f") << "% | " << (gaps.empty() ? "none" : gaps) << " | "
+       << (full.empty() ? "none" : full) << " |\n";
+  }
+}
+
+/// Fig. 6: the eccentricity vectors at t_age.
+inline void eccentricity_table(std::ostringstream& md, const results& rs) {
+  md << "\nEccentricity vectors at t_age (Fig. 6) of the survivors with <a> < 150 au: the free eccentricity "
+        "|e - e_forced(<a>)| (forced from eq. ll at each parent's <a>, along varpi = 0) and the apsidal alignment "
+        "(paper: \"deviating by less than +-15 deg in most cases\", the free eccentricities' dispersion growing "
+        "with M_pl).\n\n"
+        "| M_pl (M_J) | survivors, <a> < 150 au | free e: median | 90% | median, <a> 134-136 au | median, <a> 138-140 au |"
+        " abs(varpi) <= 15 deg |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rs)
+    md << "| " << r.m.m_pl_mj << " | " << r.belt_survivors << " | " << fmt(r.free_e_median, "%.4f") << " | "
+       << fmt(r.free_e_q90, "%.4f") << " | " << fmt(r.free_e_inner, "%.4f") << " | " << fmt(r.free_e_outer, "%.4f")
+       << " | " << fmt(100 * r.aligned_15, "%.1f") << "% |\n";
+}
+
+/// Fig. 8, sec. 3.3.1: the parents' own inner edge, all and cut.
+inline void parents_edge_table(std::ostringstream& md, const results& rs) {
+  md << "\nThe parents' own surface density at t_age (Fig. 8, sec. 3.3.1): the inner edge of all stable parents, "
+        "and of those with the smallest <a> only (the paper's cuts: < 132 au for 0.3 M_J, < 136 au for 10 M_J). "
+        "Width: from 10% to 90% of the peak. Q06 predicts the 10 M_J edge (10/0.3)^(3/7) = 4.5 times more "
+        "diffuse; the paper finds that for the cut profiles, and not for all parents.\n\n"
+        "| M_pl (M_J) | a_half (au) | a_peak (au) | delta | width (au) | cut: <a> below (au) | parents | delta | "
+        "width (au) |\n|---|---|---|---|---|---|---|---|---|\n";
+  const model_result* low = nullptr;
+  const model_result* high = nullptr;
+  for (const auto& r : rs) {
+    if (r.m.m_pl_mj == 0.3) low = &r;
+    if (r.m.m_pl_mj == 10.0) high = &r;
+    const bool has_cut = r.parents_cut > 0;
+    md << "| " << r.m.m_pl_mj << " | " << fmt(r.parents_edge.a_half, "%.2f") << " | "
+       << fmt(r.parents_edge.a_peak, "%.2f") << " | " << fmt(r.parents_edge.delta, "%.3f") << " | "
+       << fmt(r.parents_width, "%.2f") << " | " << (std::isnan(r.a_cut) ? std::string("—") : fmt(r.a_cut, "%.0f"))
+       << " | " << (has_cut ? std::to_string(r.parents_cut) : std::string("—")) << " | "
+       << (has_cut ? fmt(r.parents_cut_edge.delta, "%.3f") : std::string("—")) << " | "
+       << (has_cut ? fmt(r.parents_cut_width, "%.2f") : std::string("—")) << " |\n";
+  }
+  if (low && high && low->parents_cut > 0 && high->parents_cut > 0)
+    md << "\n10 M_J over 0.3 M_J (Q06: 4.5): all parents delta " << fmt(high->parents_edge.delta / low->parents_edge.delta, "%.2f")
+       << "x, width " << fmt(high->parents_width / low->parents_width, "%.2f") << "x; cut delta "
+       << fmt(high->parents_cut_edge.delta / low->parents_cut_edge.delta, "%.2f") << "x, width "
+       << fmt(high->parents_cut_width / low->parents_cut_width, "%.2f") << "x.\n";
+}
+
+/// The mean of f over the grid's bins with centres in [a0, a1), NaN bins left out.
+inline double mean_in(const keeler::eccentric_grid<>& g, const std::vector<double>& f, double a0, double a1) {
+  double sum = 0, n = 0;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g.centre(i) >= a0 && g.centre(i) < a1 && !std::isnan(f[i])) sum += f[i], n += 1;
+  return n > 0 ? sum / n : NAN;
+}
+
+/// Secs. 3.2.1-3.2.2 (Figs. 2 and 3): the claims the paper makes of the profiles.
+inline void profiles_table(std::ostringstream& md, const settings& s, const results& rs) {
+  const auto& betas = s.betas;
+  // The claims of sec. 3.2.1 on the profiles (Figs. 2 and 3).
+  const auto g = grid(s);
+  const auto k05 = keeler::k05_profile(g, s.a_inner_k05);
+  auto mean_over = [&](const std::vector<double>& f, double a0, double a1) { return mean_in(g, f, a0, a1); };
+  md << "\nThe profiles' claims (secs. 3.2.1-3.2.2, Figs. 2 and 3): delta of every N_beta (paper: for <= 1 M_J "
+        "\"comparably sharp\"), the largest difference of N_0.00625 from N_0 (peak-normalized) and the shift of its "
+        "half-maximum radius (paper: nearly identical), and tau against K05: the mean of tau / K05 over 140-158 au (K05's outer edge; paper: 10 M_J about twice K05 at 140-160 au), "
+        "the mean tau (peak 1) over 110-120 au (paper: 10 M_J's tail inside 120 au).\n\n| M_pl (M_J) |";
+  for (double b : betas) md << " delta N_" << b << " |";
+  md << " N_0.00625 - N_0 | tau / K05, 140-160 au | tau, 110-120 au |\n|---|";
+  for (std::size_t k = 0; k < betas.size(); ++k) md << "---|";
+  md << "---|---|---|\n";
+  for (const auto& r : rs) {
+    if (r.profiles.size() != betas.size()) continue;
+    md << "| " << r.m.m_pl_mj << " |";
+    for (const auto& p : r.profiles) md << " " << fmt(keeler::measure_profile(g, p.density).delta, "%.3f") << " |";
+    std::vector<double> ratio(g.size(), NAN);
+    for (std::size_t i = 0; i < g.size(); ++i)
+      if (k05[i] > 0) ratio[i] = r.tau[i] / k05[i];
+    md << " " << fmt(largest_difference(r.profiles[1].density, r.profiles[0].density), "%.3f") << ", a_half "
+       << fmt(keeler::measure_profile(g, r.profiles[1].density).a_half - keeler::measure_profile(g, r.profiles[0].density).a_half, "%+.2f")
+       << " au | "
+       << fmt(mean_over(ratio, 140, 160), "%.2f") << " | " << fmt(mean_over(r.tau, 110, 120), "%.4f") << " |\n";
+  }
+  double identical = 0;
+  std::string pair;
+  for (const auto& a : rs)
+    for (const auto& b : rs)
+      if (a.m.m_pl_mj < b.m.m_pl_mj && b.m.m_pl_mj <= 1.0 && !a.tau.empty() && !b.tau.empty()) {
+        double d = 0;
+        for (std::size_t i = 0; i < a.tau.size(); ++i) d = std::max(d, std::abs(a.tau[i] - b.tau[i]));
+        if (d >= identical) identical = d, pair = fmt(a.m.m_pl_mj, "%g") + " and " + fmt(b.m.m_pl_mj, "%g") + " M_J";
+      }
+  if (!pair.empty())
+    md << "\nThe <= 1 M_J tau profiles (paper: \"practically identical\"): the largest difference between two of "
+          "them (peak-normalized, over the grid) is "
+       << fmt(identical, "%.3f") << ", between " << pair << ".\n";
+}
+
+/// Which beta carry 10 M_J's excess at 140-160 au: each term's share of tau there.
+inline void beta_shares_table(std::ostringstream& md, const settings& s, const results& rs) {
+  const auto& betas = s.betas;
+  const auto g = grid(s);
+  auto mean_over = [&](const std::vector<double>& f, double a0, double a1) { return mean_in(g, f, a0, a1); };
+  const model_result* ten = nullptr;
+  const model_result* one = nullptr;
+  for (const auto& r : rs) {
+    if (r.m.m_pl_mj == 10.0 && r.profiles.size() == betas.size()) ten = &r;
+    if (r.m.m_pl_mj == 1.0 && r.profiles.size() == betas.size()) one = &r;
+  }
+  if (ten && one) {
+    md << "\nEach beta's share of tau over 140-160 au, 10 M_J against 1 M_J (the terms of eq. linearcombo, "
+          "keeler::optical_depth_terms; beta = 0 carries the small-grain sum too):\n\n| |";
+    for (double b : betas) md << " " << b << " |";
+    md << "\n|---|";
+    for (std::size_t k = 0; k < betas.size(); ++k) md << "---|";
+    md << "\n";
+    for (const model_result* r : {one, ten}) {
+      const auto terms = keeler::optical_depth_terms(r->profiles, s.q);
+      std::vector<double> share;
+      double total = 0;
+      for (const auto& t : terms) share.push_back(mean_over(t, 140, 160)), total += share.back();
+      md << "| " << r->m.m_pl_mj << " M_J |";
+      for (std::size_t k = 0; k < betas.size(); ++k) md << " " << fmt(100 * share[k] / total, "%.1f") << "% |";
+      md << "\n";
+    }
+  }
+}
+
+/// Fig. 9, sec. 3.3.2: t_col and the gradual release.
+inline void tcol_section(std::ostringstream& md, const settings& s, const results& rs) {
+  for (const auto& r : rs) {
+    if (!r.experiments) continue;
+    md << "\nt_col and the gradual release (Fig. 9, sec. 3.3.2), " << r.m.m_pl_mj
+       << " M_J: grains released at t_age and taken at each t_col (paper: \"practically identical\", but for a ~1 au "
+          "inward shift of beta = 0.2 at 3x10^5 yr by PR drag). Difference: the largest over the grid of the "
+          "peak-normalized profile minus the one at t_col = "
+       << fmt(s.t_col, "%g") << " yr.\n\n| beta | t_col (yr) | grains | a_half (au) | largest difference | mean a (au) |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (std::size_t b = 0; b < r.tcol.betas.size(); ++b)
+      for (std::size_t k = 0; k < r.tcol.t_cols.size(); ++k) {
+        double n = 0;
+        for (double x : r.tcol.density[b][k]) n += x;
+        md << "| " << r.tcol.betas[b] << " | " << fmt(r.tcol.t_cols[k], "%g") << " | " << fmt(n, "%.4g") << " | "
+           << fmt(r.tcol_a_half[b][k], "%.2f") << " | " << fmt(r.tcol_largest_difference[b][k], "%.3f") << " | "
+           << fmt(r.tcol.mean_a[b][k], "%.2f") << " |\n";
+      }
+    md << "\n(grains: the sum of the binned surface density, in the grid's units.) ";
+    const std::size_t last = r.tcol.t_cols.size() - 1;
+    std::size_t standard = 0;
+    while (standard < last && r.tcol.t_cols[standard] != s.t_col) ++standard;
+    for (std::size_t b = 0; b < r.tcol.betas.size(); ++b)
+      md << "beta = " << r.tcol.betas[b] << ": from t_col to " << fmt(r.tcol.t_cols[last], "%g")
+         << " yr the mean a moved by " << fmt(r.tcol.mean_a[b][last] - r.tcol.mean_a[b][standard], "%.2f")
+         << " au (orbit-averaged PR drag, Burns et al. 1979 eq. 47, from the grains at t_col: "
+         << fmt(r.tcol.pr_predicted_mean_a[b] - r.tcol.mean_a[b][standard], "%.2f") << " au) and a_half by "
+         << fmt(r.tcol_a_half[b][last] - r.tcol_a_half[b][standard], "%.2f") << " au. ";
+    md << "The leg to t_col gives Step 2's beta = 0.2 profile " << (r.tcol_matches_step2 ? "bit for bit" : "NOT bit for bit")
+       << ".\n\nGradual release of beta = 0.2 grains at " << s.releases
+       << " times over t_col (the parents carried on with beta = 0 to each): the largest difference of the "
+          "peak-normalized sum from the single release "
+       << fmt(r.gradual_largest_difference, "%.3f") << " (paper: \"nearly indistinguishable\"); a_half "
+       << fmt(r.gradual_a_half, "%.2f") << " au against " << fmt(r.single_a_half, "%.2f") << " au. ("
+       << fmt(r.t_experiments, "%.1f") << " s.)\n";
+  }
+}
+
+/// Sec. 3.3.3: the resonant parents' conjunctions with the planet.
+inline void conjunctions(std::ostringstream& md, const settings& s, const model_result& q) {
+  md << ".\n\nConjunctions with the planet during the " << fmt(s.t_window, "%g") << " yr window after t_age "
+        "(`resonant_" << model_name(q.m) << "/conjunctions.csv`; paper: for a 7:6 parent at its largest e, \"conjunctions never "
+        "occur at periastron ... they occur instead 180 degrees away, at apoapse, when the bodies are well separated by "
+        "about 27 AU\"): of the 7:6 parents (<a> within 0.15 au of " << fmt(resonance_a(q.m, s, 7, 6), "%.1f")
+     << " au) with e >= " << fmt(q.conj_e, "%.3f") << " (0.8 x 2 e_forced), " << q.conj_parents << " parents had "
+     << q.conj_count << " conjunctions; within 45 deg of the parent's periastron: "
+     << fmt(100 * q.conj_near_peri, "%.1f") << "%; median |f| " << fmt(q.conj_median_f * 180 / std::numbers::pi, "%.0f")
+     << " deg; separation median " << fmt(q.conj_median_sep, "%.1f") << " au, least " << fmt(q.conj_min_sep, "%.1f")
+     << " au. The closest conjunction of any survivor: " << fmt(q.conj_min_sep_all, "%.1f") << " au ("
+     << fmt(q.conj_min_sep_all / (std::cbrt(q.m.m_pl_mj * keeler::constants::jupiter_mass / s.m_star / 3) * q.m.a_pl), "%.1f")
+     << " R_H). Wall time " << fmt(q.t_step1, "%.1f") << " s + " << fmt(q.t_step2, "%.1f") << " s.\n";
+}
+
+/// Figs. 10, 11, sec. 3.3.3: the resonant parents (q) beside the forced start.
+inline void resonant_section(std::ostringstream& md, const settings& s, const results& rs, const model_result& q) {
+  const model_result* standard = nullptr;
+  for (const auto& r : rs)
+    if (r.m.resonant && !standard) standard = &r;
+  md << "\nResonant parents (Figs. 10, 11, sec. 3.3.3): the 0.3 M_J model with parents started on circular orbits "
+        "(osculating e = 0, a free eccentricity equal to the forced one): "
+     << q.survivors << " of " << s.particles << " stable after " << fmt(s.t_age, "%g") << " yr";
+  if (standard) md << " (forced start: " << standard->survivors << ")";
+  md << ". The paper's resonances (\"7:6, 6:5, 5:4, 9:7, and 4:3\"), parents with <a> within their band "
+        "against the count the band would hold at the belt's mean density:\n\n| resonance | a (au) | parents | "
+        "expected | ratio |\n|---|---|---|---|---|\n";
+  for (const auto& x : q.resonances)
+    for (auto [p, qq] : {std::pair{7, 6}, {6, 5}, {5, 4}, {9, 7}, {4, 3}})
+      if (x.p == p && x.q == qq)
+        md << "| " << p << ":" << qq << " | " << fmt(x.a, "%.1f") << " | " << fmt(x.count, "%.0f") << " | "
+           << fmt(x.expected, "%.1f") << " | " << (x.expected > 0 ? fmt(x.count / x.expected, "%.2f") : std::string("—")) << " |\n";
+  // Occupied: at least 5 parents and more than 1.5 times the
+  // neighbourhood's count (here mostly empty: or than 1.5).
+  std::string full;
+  auto in_resonances = [](const model_result& x) {
+    double n = 0;
+    for (const auto& c : x.resonances) n += c.count;
+    return x.survivors ? 100 * n / double(x.survivors) : 0.0;
+  };
+  for (const auto& x : q.resonances)
+    if (x.count >= 5 && x.count > 1.5 * std::max(x.expected, 1.0))
+      full += (full.empty() ? "" : ", ") + std::to_string(x.p) + ":" + std::to_string(x.q) + " at " +
+              fmt(x.a, "%.1f") + " (" + fmt(x.count, "%.0f") + ")";
+  md << "\nAll occupied (>= 5 parents and > 1.5 times the neighbourhood's count, or 1.5): "
+     << (full.empty() ? "none" : full) << "; " << fmt(in_resonances(q), "%.1f")
+     << "% of the survivors have <a> within 0.15 au of an exterior p:q resonance (p <= 13, order <= 4)";
+  if (standard) md << " (forced start: " << fmt(in_resonances(*standard), "%.1f") << "%)";
+  md << ". The largest e of a survivor at t_age: "
+     << fmt(q.e_max, "%.3f") << ", against 2 e_forced = " << fmt(2 * q.e_forced_at_e_max, "%.3f")
+     << " at its <a> (paper: max e = 2 e_forced ~ 0.22). tau: a_half " << fmt(q.edge.tau.a_half, "%.2f")
+     << " au, delta " << fmt(q.edge.tau.delta, "%.3f") << ", edge width (10% to 90%) " << fmt(q.tau_width, "%.1f")
+     << " au";
+  if (standard)
+    md << "; the forced start: " << fmt(standard->edge.tau.a_half, "%.2f") << " au, " << fmt(standard->edge.tau.delta, "%.3f")
+       << ", " << fmt(standard->tau_width, "%.1f") << " au (paper: the resonant profile \"far too broad\")";
+  conjunctions(md, s, q);
+}
+
+/// Each part's wall time.
+inline void wall_times(std::ostringstream& md, const settings& s, const results& rs) {
+  md << "\nWall time: ";
+  for (const auto& r : rs)
+    md << r.m.m_pl_mj << " M_J " << fmt(r.t_step1, "%.1f") << " s (Step 1) + " << fmt(r.t_step2, "%.1f")
+       << " s (Steps 2-3); ";
+  md << "on " << s.threads << " threads (steps read from an earlier run's files take ~0 s).\n";
+}
+
+}  // namespace report
+
+/// report.md and summary.csv in out: the models' results (rs) and the
+/// resonant model's, if it ran.
+inline void write_summary(const fs::path& out, const std::string& preset, const fs::path& config, const settings& s,
+                          const std::vector<model_result>& rs, const std::optional<model_result>& resonant) {
+  report::write_summary_csv(out, s, rs);
+  std::ostringstream md;
+  report::header(md, preset, config, s, rs);
+  report::table1(md, rs);
+  report::edge_table(md, rs);
+  report::averaged_a_table(md, s, rs);
+  report::eccentricity_table(md, rs);
+  report::parents_edge_table(md, rs);
+  report::profiles_table(md, s, rs);
+  report::beta_shares_table(md, s, rs);
+  report::tcol_section(md, s, rs);
+  if (resonant) report::resonant_section(md, s, rs, *resonant);
+  report::wall_times(md, s, rs);
+  keeler::replace_file((out / "report.md").string(), "report", [&](std::ostream& f) { f << md.str(); });
+}
+
+}  // namespace fomalhaut
