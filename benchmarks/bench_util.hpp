@@ -60,7 +60,6 @@ inline std::string compiler() {
 #endif
 }
 
-
 /// One field of /proc/cpuinfo's first processor (Linux), or "".
 inline std::string cpuinfo_field(const std::string& key) {
   std::ifstream in("/proc/cpuinfo");

@@ -108,8 +108,7 @@ double final_error(const System& sys, const keeler::particle_batch<>& b) {
 }
 
 template <class System>
-void run_keeler(benchmark::State& st, const System& sys, double eps, unsigned threads,
-                std::size_t n = n_particles) {
+void run_keeler(benchmark::State& st, const System& sys, double eps, unsigned threads, std::size_t n = n_particles) {
   const auto b0 = start(n);
   keeler::particle_batch<> b;
   keeler::bulirsch_stoer_stats stats;
@@ -207,8 +206,8 @@ void BM_odeint_bulirsch_stoer_orbit(benchmark::State& st) {
     for (std::size_t i = 0; i < b.size(); ++i) {
       std::array<double, 6> y{b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]};
       odeint::bulirsch_stoer<std::array<double, 6>> stepper(tol, tol);
-      odeint::integrate_adaptive(stepper, odeint_rhs{&sys, keeler::radiation_force<>{}, {}, &rhs, {}}, y, 0.0,
-                                 t_end, 1.0);
+      odeint::integrate_adaptive(stepper, odeint_rhs{&sys, keeler::radiation_force<>{}, {}, &rhs, {}}, y, 0.0, t_end,
+                                 1.0);
       b.assign(i, {{y[0], y[1], y[2]}, {y[3], y[4], y[5]}});
     }
   });
@@ -217,6 +216,12 @@ void BM_odeint_bulirsch_stoer_orbit(benchmark::State& st) {
   st.counters["rhs_per_orbit"] = double(rhs) / orbits;
   st.counters["final_rel_error"] = final_error(sys, b);
 }
-BENCHMARK(BM_odeint_bulirsch_stoer_orbit)->Arg(10000)->Arg(1000)->Arg(100)->Arg(10)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_odeint_bulirsch_stoer_orbit)
+    ->Arg(10000)
+    ->Arg(1000)
+    ->Arg(100)
+    ->Arg(10)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

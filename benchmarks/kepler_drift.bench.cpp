@@ -12,7 +12,6 @@
 
 #include <benchmark/benchmark.h>
 
-
 namespace {
 const double gm_star = keeler_test::anchors::gm_star();
 const double dt = keeler_test::anchors::dt();
@@ -43,8 +42,7 @@ void BM_kepler_drift_batch(benchmark::State& st) {
     benchmark::ClobberMemory();
   });
   st.counters["ns_per_particle"] = ns / (double(batch.size()) * double(st.iterations()));
-  st.counters["universal_share"] =
-      double(universal) / (double(batch.size()) * double(st.iterations()));
+  st.counters["universal_share"] = double(universal) / (double(batch.size()) * double(st.iterations()));
 }
 BENCHMARK(BM_kepler_drift_batch)->Arg(10000)->Unit(benchmark::kMicrosecond);
 }  // namespace

@@ -112,6 +112,14 @@ BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(1000)->Iterations(iterations_1
 BENCHMARK(BM_wisdom_holman_scalar_reference)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond);
 // Two threads on few particles too: ~550 left of 1000, two chunks, where
 // what each pass of the threads costs to start shows most.
-BENCHMARK(BM_wisdom_holman_step_threads)->Arg(1000)->Iterations(iterations_1000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_wisdom_holman_step_threads)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_wisdom_holman_step_threads)
+    ->Arg(1000)
+    ->Iterations(iterations_1000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_wisdom_holman_step_threads)
+    ->Arg(10000)
+    ->Iterations(iterations_10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 }  // namespace

@@ -25,8 +25,7 @@ int main() {
   const double gm = keeler::constants::G * 2.3, R = 130.0, t_end = 1e4;
   const keeler::cartesian_state<> parent{{R, 0, 0}, {0, std::sqrt(gm / R), 0}};
   std::printf("# grain released from a circular parent at %.0f au, 2.3 Msun, %.0e yr with PR drag\n", R, t_end);
-  std::printf("# %6s %10s %10s %10s %10s %10s %s\n", "beta", "e", "e_theory", "a_au", "a_theory", "PR_da_au",
-              "status");
+  std::printf("# %6s %10s %10s %10s %10s %10s %s\n", "beta", "e", "e_theory", "a_au", "a_theory", "PR_da_au", "status");
   const double betas[] = {0.0, 0.05, 0.1, 0.2, 0.4, 0.6, 0.9};
   keeler::particle_batch<> grains;
   for (int k = 0; k < 7; ++k) grains.push_back(k, parent, betas[k]);

@@ -24,10 +24,8 @@ int main(int argc, char** argv) {
   const double dt = period / 12;
   auto s = keeler::state_from_elements(el, gm);
   const double e0 = 0.5 * s.v.squaredNorm() - gm / s.r.norm();
-  std::printf("# a = %.1f au, e = %.2f, M_star = 2.3 Msun, period = %.3f yr, dt = %.3f yr\n",
-              el.a, el.e, period, dt);
-  std::printf("# %10s %12s %12s %10s %9s %11s %11s\n", "t_yr", "x_au", "y_au", "r_au", "f_rad",
-              "pos_err_au", "dE/E");
+  std::printf("# a = %.1f au, e = %.2f, M_star = 2.3 Msun, period = %.3f yr, dt = %.3f yr\n", el.a, el.e, period, dt);
+  std::printf("# %10s %12s %12s %10s %9s %11s %11s\n", "t_yr", "x_au", "y_au", "r_au", "f_rad", "pos_err_au", "dE/E");
   double worst = 0;
   for (int k = 1; k <= steps; ++k) {
     const auto res = keeler::kepler_drift(s, dt, gm);
@@ -37,15 +35,13 @@ int main(int argc, char** argv) {
     }
     const double t = k * dt;
     const auto ref = keeler::state_from_elements(
-        keeler::orbital_elements<>::from_mean_anomaly(el.a, el.e, el.inc, el.Omega, el.omega,
-                                                      n * t),
-        gm);
+        keeler::orbital_elements<>::from_mean_anomaly(el.a, el.e, el.inc, el.Omega, el.omega, n * t), gm);
     const double err = (s.r - ref.r).norm();
     worst = err > worst ? err : worst;
     const double en = 0.5 * s.v.squaredNorm() - gm / s.r.norm();
     const auto now = keeler::elements_from_state(s, gm);
-    std::printf("  %10.3f %12.6f %12.6f %10.6f %9.5f %11.3e %11.3e\n", t, s.r.x(), s.r.y(),
-                s.r.norm(), now.f, err, (en - e0) / std::abs(e0));
+    std::printf("  %10.3f %12.6f %12.6f %10.6f %9.5f %11.3e %11.3e\n", t, s.r.x(), s.r.y(), s.r.norm(), now.f, err,
+                (en - e0) / std::abs(e0));
   }
   std::printf("# worst position error %.3e au over %d steps\n", worst, steps);
   return worst < 1e-9 ? EXIT_SUCCESS : EXIT_FAILURE;

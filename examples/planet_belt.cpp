@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 2000; ++k) {
     const double a = 120 + 20 * u(), Omega = 2 * std::numbers::pi * u();
     const double M = 2 * std::numbers::pi * u(), inc = 0.025 * u();  // sequenced
-    const auto el = keeler::orbital_elements<>::from_mean_anomaly(
-        a, keeler::forced_eccentricity(a_pl, e_pl, a), inc, Omega, 2 * std::numbers::pi - Omega, M);
+    const auto el = keeler::orbital_elements<>::from_mean_anomaly(a, keeler::forced_eccentricity(a_pl, e_pl, a), inc,
+                                                                  Omega, 2 * std::numbers::pi - Omega, M);
     belt.push_back(k, keeler::state_from_elements(el, gm));
   }
   keeler::wisdom_holman wh(keeler::nbody_planets<>(gm, {{gm_pl, planet}}),
@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
     inside += el.a < 127;
     de += el.e - keeler::forced_eccentricity(a_pl, e_pl, el.a);
   }
-  std::printf("# 1 M_J at %.0f au, e = %.3f; %zu of 2000 belt particles left after %.0e yr\n", a_pl, e_pl,
-              left.size(), t_end);
+  std::printf("# 1 M_J at %.0f au, e = %.3f; %zu of 2000 belt particles left after %.0e yr\n", a_pl, e_pl, left.size(),
+              t_end);
   std::printf("# %9s %6s\n", "a_au", "count");
   for (int b = 0; b < 10; ++b) std::printf("  %4.1f-%4.1f %6d\n", 120 + 2.5 * b, 122.5 + 2.5 * b, hist[b]);
   std::printf("# mean e - e_forced(a) of the survivors: %.4f\n", de / double(left.size()));

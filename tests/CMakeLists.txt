@@ -125,43 +125,35 @@ keeler_compile_fail(not_a_planetary_system "planetary_system")
 keeler_compile_fail(observer_without_times "observer")
 keeler_compile_fail(carries_planets_without_reset "reset_system")
 
-# The README's first program is this test's code, and docs/index.md opens
-# with the same program: extracted from both at configure time.
-function(keeler_extract_program doc out)
+# A doc's fenced block: the first block opened by `fence` (```cpp, or ```
+# for text) after the marker, written to out at configure time, so that the
+# doc is the source of the code it shows and of what it says it prints.
+function(keeler_extract_block doc marker fence out)
   file(READ ${doc} text)
-  string(FIND "${text}" "<!-- first-program: begin -->" b)
-  string(FIND "${text}" "<!-- first-program: end -->" e)
-  if(b EQUAL -1 OR e EQUAL -1)
-    message(FATAL_ERROR "${doc}: no first-program block")
+  string(FIND "${text}" "${marker}" b)
+  if(b EQUAL -1)
+    message(FATAL_ERROR "${doc}: no '${marker}'")
   endif()
   string(SUBSTRING "${text}" ${b} -1 rest)
-  string(FIND "${rest}" "```cpp\n" f)
-  math(EXPR start "${f} + 7")
+  string(FIND "${rest}" "${fence}\n" f)
+  string(LENGTH "${fence}\n" skip)
+  math(EXPR start "${f} + ${skip}")
   string(SUBSTRING "${rest}" ${start} -1 body)
   string(FIND "${body}" "\n```" stop)
   math(EXPR len "${stop} + 1")
-  string(SUBSTRING "${body}" 0 ${len} code)
-  file(WRITE ${out} "${code}")
+  string(SUBSTRING "${body}" 0 ${len} block)
+  file(WRITE ${out} "${block}")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${doc})
 endfunction()
-# The block the README says the program prints (after "first-program-output: begin").
-function(keeler_extract_output doc out)
-  file(READ ${doc} text)
-  string(FIND "${text}" "<!-- first-program-output: begin -->" b)
-  if(b EQUAL -1)
-    message(FATAL_ERROR "${doc}: no first-program-output block")
-  endif()
-  string(SUBSTRING "${text}" ${b} -1 rest)
-  string(FIND "${rest}" "```\n" f)
-  math(EXPR start "${f} + 4")
-  string(SUBSTRING "${rest}" ${start} -1 body)
-  string(FIND "${body}" "```" stop)
-  string(SUBSTRING "${body}" 0 ${stop} printed)
-  file(WRITE ${out} "${printed}")
-endfunction()
-keeler_extract_program(${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_program.cpp)
-keeler_extract_output(${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_program_output.txt)
-keeler_extract_program(${PROJECT_SOURCE_DIR}/docs/index.md ${CMAKE_CURRENT_BINARY_DIR}/index_program.cpp)
+
+# The README's first program is this test's code, what it prints is the
+# block after it, and docs/index.md opens with the same program.
+keeler_extract_block(${PROJECT_SOURCE_DIR}/README.md "<!-- first-program: begin -->" "```cpp"
+                     ${CMAKE_CURRENT_BINARY_DIR}/readme_program.cpp)
+keeler_extract_block(${PROJECT_SOURCE_DIR}/README.md "<!-- first-program-output: begin -->" "```"
+                     ${CMAKE_CURRENT_BINARY_DIR}/readme_program_output.txt)
+keeler_extract_block(${PROJECT_SOURCE_DIR}/docs/index.md "<!-- first-program: begin -->" "```cpp"
+                     ${CMAKE_CURRENT_BINARY_DIR}/index_program.cpp)
 add_executable(readme_program ${CMAKE_CURRENT_BINARY_DIR}/readme_program.cpp)
 target_link_libraries(readme_program PRIVATE keeler::keeler keeler_project_options)
 add_test(NAME readme_program
@@ -174,24 +166,9 @@ add_test(NAME readme_program_in_docs
 
 # docs/extending.md's programs: each extracted from the page, built and run
 # (each checks its own physics and returns non-zero if the check fails).
-function(keeler_doc_program doc name out)
-  file(READ ${doc} text)
-  string(FIND "${text}" "<!-- program: ${name} -->" b)
-  if(b EQUAL -1)
-    message(FATAL_ERROR "${doc}: no program '${name}'")
-  endif()
-  string(SUBSTRING "${text}" ${b} -1 rest)
-  string(FIND "${rest}" "```cpp\n" f)
-  math(EXPR start "${f} + 7")
-  string(SUBSTRING "${rest}" ${start} -1 body)
-  string(FIND "${body}" "\n```" stop)
-  math(EXPR len "${stop} + 1")
-  string(SUBSTRING "${body}" 0 ${len} code)
-  file(WRITE ${out} "${code}")
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${doc})
-endfunction()
 foreach(part force removal system integrator)
-  keeler_doc_program(${PROJECT_SOURCE_DIR}/docs/extending.md ${part} ${CMAKE_CURRENT_BINARY_DIR}/extending_${part}.cpp)
+  keeler_extract_block(${PROJECT_SOURCE_DIR}/docs/extending.md "<!-- program: ${part} -->" "```cpp"
+                       ${CMAKE_CURRENT_BINARY_DIR}/extending_${part}.cpp)
   add_executable(extending_${part} ${CMAKE_CURRENT_BINARY_DIR}/extending_${part}.cpp)
   target_link_libraries(extending_${part} PRIVATE keeler::keeler keeler_project_options)
   add_test(NAME extending_${part} COMMAND extending_${part})

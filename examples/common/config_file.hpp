@@ -159,9 +159,7 @@ class config_file {
     return out;
   }
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw keeler::invalid_input(file_.string() + ": " + what);
-  }
+  [[noreturn]] void fail(const std::string& what) const { throw keeler::invalid_input(file_.string() + ": " + what); }
   static std::string show(double x) {
     std::ostringstream s;
     s.precision(10);

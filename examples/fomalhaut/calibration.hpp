@@ -46,7 +46,8 @@ inline edge_run edge_of(const model& m, const settings& s, const fs::path& dir, 
   const std::vector<double>& beta_list = s.betas;
   const auto all = run_step2(s, s1.survivors, s1.planets, beta_list, dir);
   std::vector<keeler::beta_profile<double>> profiles;
-  for (std::size_t k = 0; k < beta_list.size(); ++k) profiles.push_back({beta_list[k], surface_density(s, grains_of(all, k))});
+  for (std::size_t k = 0; k < beta_list.size(); ++k)
+    profiles.push_back({beta_list[k], surface_density(s, grains_of(all, k))});
   edge_run r{s1.survivors.size(), keeler::measure_profile(grid(s), keeler::optical_depth(profiles, s.q)).a_half, NAN};
   const std::size_t n = s1.survivors.size();
   if (bootstrap <= 0 || n < 2) return r;
@@ -90,7 +91,7 @@ struct calibration_trial {
 };
 
 struct calibration_result {
-  double a_pl = NAN;        ///< the root: the middle of the last bracket
+  double a_pl = NAN;          ///< the root: the middle of the last bracket
   double lo = NAN, hi = NAN;  ///< the last bracket (a_half - target changes sign in it)
   /// The spread of the root that the parents' finite number gives: the
   /// bootstrap spread of a_half at the trial nearest the root over the slope
@@ -206,9 +207,8 @@ inline void calibrate_seeds(const model& m, const settings& base, const calibrat
     std::cout << "\n== calibration: " << mass << " M_J, seed " << s.seed << "\n";
     const auto r = calibrate_model(m, s, dir, c);
     for (const auto& x : r.trials) {
-      std::cout << "  a_pl = " << fmt(x.a_pl, "%.3f") << " au, e_pl = " << fmt(x.e_pl, "%.4f") << ": "
-                << x.survivors << " parents, a_half = " << fmt(x.a_half, "%.3f") << " +- "
-                << fmt(x.a_half_sd, "%.3f") << " au\n";
+      std::cout << "  a_pl = " << fmt(x.a_pl, "%.3f") << " au, e_pl = " << fmt(x.e_pl, "%.4f") << ": " << x.survivors
+                << " parents, a_half = " << fmt(x.a_half, "%.3f") << " +- " << fmt(x.a_half_sd, "%.3f") << " au\n";
       for (std::size_t q = 0; const double v : {mass, double(s.seed), x.a_pl, x.e_pl, double(x.survivors), x.a_half,
                                                 x.a_half_sd, r.a_pl, r.a_pl_sd})
         t.columns[q++].push_back(v);
@@ -235,11 +235,11 @@ inline void run_calibration(const std::vector<model>& models, const settings& s,
   t.names = {"m_pl_mj", "seed", "a_pl", "e_pl", "survivors", "a_half", "a_half_sd", "root", "root_sd"};
   t.columns.assign(t.names.size(), {});
   std::ostringstream md;
-  md << "# Calibration (sec. 3.2.2): a_pl tuned until tau's half-maximum radius is " << s.a_inner_k05
-     << " au\n\n" << s.particles << " parents over " << fmt(s.t_age, "%g") << " yr, grains over "
-     << fmt(s.t_col, "%g") << " yr; e_pl at each trial a_pl from eq. (ll)'s rule scaled to Table 1's e_pl at "
-     << "Table 1's a_pl; toms748 on a_half(a_pl) - " << s.a_inner_k05 << " au to a bracket of 0.25 au; "
-     << c.seeds << " seeds from " << s.seed << ". Per seed: a_pl +- the bootstrap spread (40 "
+  md << "# Calibration (sec. 3.2.2): a_pl tuned until tau's half-maximum radius is " << s.a_inner_k05 << " au\n\n"
+     << s.particles << " parents over " << fmt(s.t_age, "%g") << " yr, grains over " << fmt(s.t_col, "%g")
+     << " yr; e_pl at each trial a_pl from eq. (ll)'s rule scaled to Table 1's e_pl at "
+     << "Table 1's a_pl; toms748 on a_half(a_pl) - " << s.a_inner_k05 << " au to a bracket of 0.25 au; " << c.seeds
+     << " seeds from " << s.seed << ". Per seed: a_pl +- the bootstrap spread (40 "
      << "resamples of the parents: the spread of a_half over the slope a_half / a_pl) and the evaluations used. "
      << "Mean: of the seeds, +- the bootstrap spread over sqrt(seeds); the seeds' half range beside it "
      << "(for two seeds, the standard error of their mean).\n\n| M_pl (M_J) | Table 1 a_pl (au) |";

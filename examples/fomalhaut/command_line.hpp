@@ -64,8 +64,8 @@ inline double number(const std::string& k, const std::string& v) {
 inline std::uint64_t whole(const std::string& k, const std::string& v, double lo, double hi) {
   const double x = number(k, v);
   if (x != std::floor(x) || x < lo || x > hi)
-    throw keeler::invalid_input("fomalhaut: " + k + " = " + v + " must be a whole number from " +
-                                fmt(lo, "%.0f") + " to " + fmt(hi, "%.0f"));
+    throw keeler::invalid_input("fomalhaut: " + k + " = " + v + " must be a whole number from " + fmt(lo, "%.0f") +
+                                " to " + fmt(hi, "%.0f"));
   return std::uint64_t(x);
 }
 
@@ -93,12 +93,14 @@ inline fs::path preset_file(const std::string& name) {
 
 /// The arguments read by CLI11; --help prints the options and exits.
 inline arguments read_arguments(int argc, char** argv) {
-  CLI::App app{"The Fomalhaut example: Chiang et al. (2009), Steps 1-4 and sec. 3.3, for the models of a run's "
-               "TOML file (examples/fomalhaut/*.toml)",
-               "fomalhaut"};
+  CLI::App app{
+      "The Fomalhaut example: Chiang et al. (2009), Steps 1-4 and sec. 3.3, for the models of a run's "
+      "TOML file (examples/fomalhaut/*.toml)",
+      "fomalhaut"};
   arguments a;
   app.add_option("config", a.config, "a run's TOML file (default: --preset paper)");
-  app.add_option("--preset", a.preset, "paper, quick (a minute's check) or calibrate: examples/fomalhaut/<preset>.toml");
+  app.add_option("--preset", a.preset,
+                 "paper, quick (a minute's check) or calibrate: examples/fomalhaut/<preset>.toml");
   app.add_option("--models", a.models, "the models to run, by their first planet's mass (M_J), e.g. 0.3,1");
   app.add_option("--out", a.out, "output directory (default fomalhaut_out/<preset or file name>)");
   app.add_option("--threads", a.threads, "threads (default: the file's run.threads, else all cores)");
@@ -168,12 +170,14 @@ inline options parse(int argc, char** argv) {
   if (!a.threads.empty()) o.s.threads = unsigned(whole("--threads", a.threads, 1, 4096));
   if (!a.particles.empty()) o.s.particles = std::size_t(whole("--particles", a.particles, 1, 1e9));
   if (!a.seed.empty()) o.s.seed = whole("--seed", a.seed, 0, 0x1p53);  // every integer up to 2^53 is exact
-  for (auto [name, text, value] : {std::tuple{"--t-age", &a.t_age, &o.s.t_age}, {"--t-col", &a.t_col, &o.s.t_col},
+  for (auto [name, text, value] : {std::tuple{"--t-age", &a.t_age, &o.s.t_age},
+                                   {"--t-col", &a.t_col, &o.s.t_col},
                                    {"--chunk", &a.chunk, &o.s.chunk}})
     if (!text->empty()) {
       *value = number(name, *text);
       if (!(*value > 0))
-        throw keeler::invalid_input(std::string("fomalhaut: ") + name + " = " + fmt(*value, "%g") + " must be > 0 (yr)");
+        throw keeler::invalid_input(std::string("fomalhaut: ") + name + " = " + fmt(*value, "%g") +
+                                    " must be > 0 (yr)");
     }
   if (!a.hill.empty()) o.s.hill_within_step = either("--hill-check", a.hill, "step", "end");
   if (!a.experiments.empty()) o.s.experiments = either("--experiments", a.experiments, "on", "off");

@@ -24,29 +24,61 @@ namespace fomalhaut {
 
 /// A run: its models and settings.
 struct run_config {
-  std::string name;            ///< the file's stem (the default output directory's name)
+  std::string name;  ///< the file's stem (the default output directory's name)
   std::vector<model> models;
   settings s;
-  bool calibrate = false;      ///< sec. 3.2.2's calibration instead of the run
+  bool calibrate = false;  ///< sec. 3.2.2's calibration instead of the run
   calibration_options calibration;
 };
 
 /// Every key a run's file may have ([] marks an entry of a list of tables).
 inline std::set<std::string> config_keys() {
-  std::set<std::string> k = {
-      "star.mass",
-      "belt.particles", "belt.a_min", "belt.a_max", "belt.i_max", "belt.start",
-      "parents.t_age", "parents.dt_days", "parents.chunk", "parents.r_max", "parents.hill_check",
-      "parents.t_window", "parents.window_every",
-      "grains.betas", "grains.t_col", "grains.eps", "grains.r_max", "grains.q",
-      "grid.e", "grid.a_min", "grid.a_max", "grid.da", "grid.segments",
-      "edge.a_inner", "edge.rule_e_forced", "edge.rule_a",
-      "run.seed", "run.threads", "run.experiments", "run.calibrate",
-      "experiments.tcol_factors", "experiments.releases",
-      "calibration.seeds", "calibration.step", "calibration.tolerance", "calibration.bootstrap",
-      "calibration.e_pl",
-      "model", "model[].planets", "model[].name", "model[].belt_a_min", "model[].tcol", "model[].resonant", "model[].fig8_cut"};
-  for (const char* p : {"mass", "a", "e", "inc", "Omega", "varpi", "M"}) k.insert(std::string("model[].planets[].") + p);
+  std::set<std::string> k = {"star.mass",
+                             "belt.particles",
+                             "belt.a_min",
+                             "belt.a_max",
+                             "belt.i_max",
+                             "belt.start",
+                             "parents.t_age",
+                             "parents.dt_days",
+                             "parents.chunk",
+                             "parents.r_max",
+                             "parents.hill_check",
+                             "parents.t_window",
+                             "parents.window_every",
+                             "grains.betas",
+                             "grains.t_col",
+                             "grains.eps",
+                             "grains.r_max",
+                             "grains.q",
+                             "grid.e",
+                             "grid.a_min",
+                             "grid.a_max",
+                             "grid.da",
+                             "grid.segments",
+                             "edge.a_inner",
+                             "edge.rule_e_forced",
+                             "edge.rule_a",
+                             "run.seed",
+                             "run.threads",
+                             "run.experiments",
+                             "run.calibrate",
+                             "experiments.tcol_factors",
+                             "experiments.releases",
+                             "calibration.seeds",
+                             "calibration.step",
+                             "calibration.tolerance",
+                             "calibration.bootstrap",
+                             "calibration.e_pl",
+                             "model",
+                             "model[].planets",
+                             "model[].name",
+                             "model[].belt_a_min",
+                             "model[].tcol",
+                             "model[].resonant",
+                             "model[].fig8_cut"};
+  for (const char* p : {"mass", "a", "e", "inc", "Omega", "varpi", "M"})
+    k.insert(std::string("model[].planets[].") + p);
   return k;
 }
 
@@ -60,7 +92,8 @@ inline double read_settings(keeler_examples::config_file& c, run_config& r, unsi
   const settings paper;  // the defaults: the paper's
   const double inf = HUGE_VAL;
   s.m_star = c.number("star.mass", 0, 1e3, "must be in (0, 1000] (M_sun)", paper.m_star, true);
-  s.particles = std::size_t(c.whole("belt.particles", 1, 1e8, "must be a whole number from 1 to 10^8", double(paper.particles)));
+  s.particles =
+      std::size_t(c.whole("belt.particles", 1, 1e8, "must be a whole number from 1 to 10^8", double(paper.particles)));
   const double belt_a_min = c.number("belt.a_min", 0, inf, "must be > 0 (au)", 120.0, true);
   s.a_max = c.number("belt.a_max", belt_a_min, inf, "must be > belt.a_min (au)", paper.a_max, true);
   s.i_max = c.number("belt.i_max", 0, std::numbers::pi / 2, "must be in [0, pi/2] (rad)", paper.i_max);
@@ -70,14 +103,16 @@ inline double read_settings(keeler_examples::config_file& c, run_config& r, unsi
          keeler::constants::day;
   s.chunk = c.number("parents.chunk", 0, inf, "must be > 0 (yr per checkpoint)", paper.chunk, true);
   s.r_max_parents = c.number("parents.r_max", s.a_max, inf, "must be > belt.a_max (au)", paper.r_max_parents, true);
-  s.hill_within_step = c.choice("parents.hill_check", {"end", "step"}, paper.hill_within_step ? "step" : "end") == "step";
+  s.hill_within_step =
+      c.choice("parents.hill_check", {"end", "step"}, paper.hill_within_step ? "step" : "end") == "step";
   s.t_window = c.number("parents.t_window", 0, inf, "must be > 0 (yr)", paper.t_window, true);
-  s.window_every = std::size_t(c.whole("parents.window_every", 1, 1e9, "must be a whole number of steps >= 1",
-                                       double(paper.window_every)));
+  s.window_every = std::size_t(
+      c.whole("parents.window_every", 1, 1e9, "must be a whole number of steps >= 1", double(paper.window_every)));
   s.betas = c.numbers_or("grains.betas", paper.betas, 0, 0.999, "must be in [0, 1) (radiation pressure / gravity)");
   for (std::size_t i = 1; i < s.betas.size(); ++i)
     if (!(s.betas[i] > s.betas[i - 1])) c.reject("grains.betas must be in ascending order, each once");
-  if (s.betas.size() > 100) c.reject("grains.betas has more than 100 values (a grain's id carries its index below 100)");
+  if (s.betas.size() > 100)
+    c.reject("grains.betas has more than 100 values (a grain's id carries its index below 100)");
   s.t_col = c.number("grains.t_col", 0, 1e11, "must be in (0, 1e11] (yr)", paper.t_col, true);
   s.eps = c.number("grains.eps", 0, 1e-2, "must be in (0, 0.01] (Bulirsch-Stoer's relative accuracy)", paper.eps, true);
   s.r_max_grains = c.number("grains.r_max", s.a_max, inf, "must be > belt.a_max (au)", paper.r_max_grains, true);
@@ -87,19 +122,23 @@ inline double read_settings(keeler_examples::config_file& c, run_config& r, unsi
   s.grid_a1 = c.number("grid.a_max", s.grid_a0, inf, "must be > grid.a_min (au)", paper.grid_a1, true);
   s.grid_da = c.number("grid.da", 0, s.grid_a1 - s.grid_a0, "must be in (0, grid.a_max - grid.a_min] (au)",
                        paper.grid_da, true);
-  s.segments = std::size_t(c.whole("grid.segments", 3, 1e6, "must be a whole number from 3 to 10^6", double(paper.segments)));
+  s.segments =
+      std::size_t(c.whole("grid.segments", 3, 1e6, "must be a whole number from 3 to 10^6", double(paper.segments)));
   s.a_inner_k05 = c.number("edge.a_inner", s.grid_a0, s.grid_a1, "must lie on the grid (au)", paper.a_inner_k05);
   s.rule_e_forced = c.number("edge.rule_e_forced", 0, 0.5, "must be in (0, 0.5]", paper.rule_e_forced, true);
   s.rule_a = c.number("edge.rule_a", 0, inf, "must be > 0 (au)", paper.rule_a, true);
   s.seed = c.whole("run.seed", 0, 0x1p53, "must be a whole number from 0 to 2^53", double(paper.seed));
-  s.threads = unsigned(c.whole("run.threads", 1, 4096, "must be a whole number from 1 to 4096", double(default_threads)));
+  s.threads =
+      unsigned(c.whole("run.threads", 1, 4096, "must be a whole number from 1 to 4096", double(default_threads)));
   s.experiments = c.flag("run.experiments", true);
   r.calibrate = c.flag("run.calibrate", false);
   s.tcol_factors = c.numbers_or("experiments.tcol_factors", paper.tcol_factors, 0, 1e3, "must be in (0, 1000]", true);
   bool has_one = false;
   for (double f : s.tcol_factors) has_one |= f == 1.0;
-  if (!has_one) c.reject("experiments.tcol_factors must contain 1 (Step 2's t_col, against which the others are compared)");
-  s.releases = int(c.whole("experiments.releases", 1, 1000, "must be a whole number from 1 to 1000", double(paper.releases)));
+  if (!has_one)
+    c.reject("experiments.tcol_factors must contain 1 (Step 2's t_col, against which the others are compared)");
+  s.releases =
+      int(c.whole("experiments.releases", 1, 1000, "must be a whole number from 1 to 1000", double(paper.releases)));
   return belt_a_min;
 }
 
@@ -108,7 +147,8 @@ inline void read_calibration(keeler_examples::config_file& c, calibration_option
   cal.seeds = int(c.whole("calibration.seeds", 1, 100, "must be a whole number from 1 to 100", double(cal.seeds)));
   cal.step = c.number("calibration.step", 0, 100, "must be in (0, 100] (au)", cal.step, true);
   cal.tolerance = c.number("calibration.tolerance", 0, 10, "must be in (0, 10] (au)", cal.tolerance, true);
-  cal.bootstrap = int(c.whole("calibration.bootstrap", 0, 10000, "must be a whole number from 0 to 10000", double(cal.bootstrap)));
+  cal.bootstrap =
+      int(c.whole("calibration.bootstrap", 0, 10000, "must be a whole number from 0 to 10000", double(cal.bootstrap)));
   cal.rule_only = c.choice("calibration.e_pl", {"table", "rule"}, "table") == "rule";
 }
 
@@ -131,12 +171,12 @@ inline model read_model(keeler_examples::config_file& c, std::size_t i, const se
     if (j == 0) {
       for (const char* angle : {"inc", "Omega", "varpi", "M"})
         if (c.has(pk + "." + angle))
-          c.reject(pk + "." + angle + " must not be given: the first planet defines the frame (in the reference "
+          c.reject(pk + "." + angle +
+                   " must not be given: the first planet defines the frame (in the reference "
                    "plane, varpi = 0, at periastron at t = 0); give the other planets' angles relative to it");
       m.m_pl_mj = mass, m.a_pl = a;
       // e missing: eq. (ll)'s rule (e_forced = edge.rule_e_forced at edge.rule_a).
-      m.e_pl_table = c.has(pk + ".e") ? c.number(pk + ".e", 0, 0.99, "must be in [0, 0.99]")
-                                       : e_pl_from_rule(m, s);
+      m.e_pl_table = c.has(pk + ".e") ? c.number(pk + ".e", 0, 0.99, "must be in [0, 0.99]") : e_pl_from_rule(m, s);
     } else {
       planet_spec p;
       p.m_mj = mass, p.a = a;

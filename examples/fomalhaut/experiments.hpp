@@ -46,15 +46,16 @@ inline keeler::particle_batch<> grain_leg(const settings& s, const std::vector<k
 struct tcol_result {
   std::vector<double> betas, t_cols;
   std::vector<std::vector<std::vector<double>>> density;  ///< [beta][t_col][bin]
-  std::vector<std::vector<double>> mean_a;   ///< the grains' mean osculating a (about G M (1 - beta))
+  std::vector<std::vector<double>> mean_a;                ///< the grains' mean osculating a (about G M (1 - beta))
   /// Per beta: the mean a at the last t_col that the orbit-averaged PR drag
   /// predicts from the grains at Step 2's t_col (NaN if that is the last).
   std::vector<double> pr_predicted_mean_a;
 };
 
 inline tcol_result tcol_experiment(const settings& s, const keeler::particle_batch<>& parents,
-                                   const std::vector<keeler::massive_body<>>& planets, const std::vector<double>& beta_list,
-                                   const std::vector<double>& t_cols, const fs::path& dir) {
+                                   const std::vector<keeler::massive_body<>>& planets,
+                                   const std::vector<double>& beta_list, const std::vector<double>& t_cols,
+                                   const fs::path& dir) {
   tcol_result r{beta_list, t_cols, {}, {}, {}};
   for (std::size_t b = 0; b < beta_list.size(); ++b) {
     auto grains = release(parents, beta_list[b], b);
@@ -62,7 +63,8 @@ inline tcol_result tcol_experiment(const settings& s, const keeler::particle_bat
     r.density.emplace_back();
     r.mean_a.emplace_back();
     for (std::size_t k = 0; k < t_cols.size(); ++k) {
-      grains = grain_leg(s, planets, grains, t, t_cols[k], dir / ("beta" + std::to_string(b)) / ("leg" + std::to_string(k)));
+      grains =
+          grain_leg(s, planets, grains, t, t_cols[k], dir / ("beta" + std::to_string(b)) / ("leg" + std::to_string(k)));
       t = t_cols[k];
       r.density.back().push_back(surface_density(s, grains));
       double sum = 0, rate = 0;  // of a, and of the orbit-averaged PR da/dt
@@ -73,9 +75,8 @@ inline tcol_result tcol_experiment(const settings& s, const keeler::particle_bat
       }
       r.mean_a.back().push_back(grains.empty() ? NAN : sum / double(grains.size()));
       if (t == s.t_col) {
-        r.pr_predicted_mean_a.push_back(grains.empty() ? NAN
-                                                       : r.mean_a.back().back() + rate / double(grains.size()) *
-                                                                                      (t_cols.back() - s.t_col));
+        r.pr_predicted_mean_a.push_back(
+            grains.empty() ? NAN : r.mean_a.back().back() + rate / double(grains.size()) * (t_cols.back() - s.t_col));
       }
     }
   }
@@ -87,19 +88,17 @@ inline tcol_result tcol_experiment(const settings& s, const keeler::particle_bat
 /// to i t_col / n, the grains of beta released from them there and
 /// integrated to t_col. Returns each release's surface density at t_col
 /// (release 0 is the single release of Step 2).
-inline std::vector<std::vector<double>> gradual_release(const settings& s,
-                                                        const keeler::particle_batch<>& parents,
-                                                        const std::vector<keeler::massive_body<>>& planets, double beta, int n,
-                                                        const fs::path& dir) {
+inline std::vector<std::vector<double>> gradual_release(const settings& s, const keeler::particle_batch<>& parents,
+                                                        const std::vector<keeler::massive_body<>>& planets, double beta,
+                                                        int n, const fs::path& dir) {
   std::vector<std::vector<double>> out;
   keeler::particle_batch<> carried = parents;
   const double dt = s.t_col / n;
   for (int i = 0; i < n; ++i) {
     const double t_release = i * dt;
-    if (i > 0)
-      carried = grain_leg(s, planets, carried, (i - 1) * dt, t_release, dir / ("parents" + std::to_string(i)));
-    const auto grains = grain_leg(s, planets, release(carried, beta, 0), t_release, s.t_col,
-                                  dir / ("release" + std::to_string(i)));
+    if (i > 0) carried = grain_leg(s, planets, carried, (i - 1) * dt, t_release, dir / ("parents" + std::to_string(i)));
+    const auto grains =
+        grain_leg(s, planets, release(carried, beta, 0), t_release, s.t_col, dir / ("release" + std::to_string(i)));
     out.push_back(surface_density(s, grains));
   }
   return out;

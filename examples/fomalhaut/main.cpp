@@ -60,20 +60,20 @@ int main(int argc, char** argv) {
     std::cout.setf(std::ios::unitbuf);  // progress lines appear at once, also in a log
     const options o = parse(argc, argv);
     on_root([&] { keeler::make_writable_directory(o.out, "fomalhaut: output directory"); });
-    std::cout << "Fomalhaut (Chiang et al. 2009), run " << o.preset << " (" << o.config.string() << "): " << o.s.particles
-              << " parents, t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col << " yr, " << o.s.threads
-              << " threads, output in " << o.out.string() << "\n";
+    std::cout << "Fomalhaut (Chiang et al. 2009), run " << o.preset << " (" << o.config.string()
+              << "): " << o.s.particles << " parents, t_age = " << o.s.t_age << " yr, t_col = " << o.s.t_col << " yr, "
+              << o.s.threads << " threads, output in " << o.out.string() << "\n";
     if (o.calibrate)
       run_calibration(o.models, o.s, o.calibration, o.out);
     else
       run_models(o);
     return 0;
   } catch (const keeler::invalid_input& e) {  // a bad option: nothing was run
-    if (!root()) return 2;  // rank 0 says it
+    if (!root()) return 2;                    // rank 0 says it
     std::cerr << e.what() << "\n(fomalhaut --help lists the options)\n";
     return 2;
   } catch (const std::exception& e) {  // files: what was finished is kept in the output directory
-    if (!root()) return 1;  // every rank throws the same error (keeler::mpi::collectively); rank 0 says it
+    if (!root()) return 1;             // every rank throws the same error (keeler::mpi::collectively); rank 0 says it
     std::cerr << e.what() << "\n";
     return 1;
   }

@@ -23,13 +23,13 @@ namespace fs = std::filesystem;
 /// A further planet of a model, beyond the first (whose chaotic zone Step
 /// 4 measures the edge against): mass, orbit and where on it at t = 0.
 struct planet_spec {
-  double m_mj = 0;     ///< M_J
-  double a = 0;        ///< au
+  double m_mj = 0;  ///< M_J
+  double a = 0;     ///< au
   double e = 0;
-  double inc = 0;      ///< rad, to the reference plane (the first planet's orbit)
-  double Omega = 0;    ///< rad
-  double varpi = 0;    ///< rad, longitude of periapsis (the first planet's is 0)
-  double M = 0;        ///< rad, mean anomaly at t = 0 (0: at periastron, as the first)
+  double inc = 0;    ///< rad, to the reference plane (the first planet's orbit)
+  double Omega = 0;  ///< rad
+  double varpi = 0;  ///< rad, longitude of periapsis (the first planet's is 0)
+  double M = 0;      ///< rad, mean anomaly at t = 0 (0: at periastron, as the first)
 };
 
 /// A model: its first planet (on varpi = 0, at periastron at t = 0, in the
@@ -37,12 +37,12 @@ struct planet_spec {
 /// where it is one of Table 1's; any further planets; which of sec. 3.3's
 /// experiments it carries.
 struct model {
-  double m_pl_mj;       ///< planet mass (M_J)
-  double a_pl;          ///< planet semimajor axis (au), Table 1
-  double e_pl_table;    ///< planet eccentricity, Table 1 (a config's e)
-  double a_min;         ///< parents' initial a from a_min to settings::a_max
-  int survivors_paper = -1;         ///< N_tp(t = 10^8 yr), Table 1 (-1: not a Table 1 model)
-  std::vector<int> grains_paper{};  ///< N_tp after t_col per beta, Table 1
+  double m_pl_mj;                     ///< planet mass (M_J)
+  double a_pl;                        ///< planet semimajor axis (au), Table 1
+  double e_pl_table;                  ///< planet eccentricity, Table 1 (a config's e)
+  double a_min;                       ///< parents' initial a from a_min to settings::a_max
+  int survivors_paper = -1;           ///< N_tp(t = 10^8 yr), Table 1 (-1: not a Table 1 model)
+  std::vector<int> grains_paper{};    ///< N_tp after t_col per beta, Table 1
   std::vector<planet_spec> others{};  ///< further planets
   std::string name{};                 ///< output directory (empty: "M<m_pl_mj>")
   /// Sec. 3.3.1 (Fig. 8): the parents with <a> below this (au) as well as
@@ -85,28 +85,28 @@ inline const model* table1_row(const model& m) {
 
 /// Everything a run needs besides the model (defaults: the paper's).
 struct settings {
-  double m_star = 2.3;                ///< Msun
-  std::size_t particles = 10000;      ///< N_tp(t = 0)
-  double a_max = 140.0;               ///< au
-  double i_max = 0.025;               ///< rad
+  double m_star = 2.3;                           ///< Msun
+  std::size_t particles = 10000;                 ///< N_tp(t = 0)
+  double a_max = 140.0;                          ///< au
+  double i_max = 0.025;                          ///< rad
   double dt = 15000.0 * keeler::constants::day;  ///< yr
-  double t_age = 1e8;                 ///< yr
-  double chunk = 1e6;                 ///< yr per Step 1 chunk (checkpoint)
-  double r_max_parents = 1000.0;      ///< au
-  double t_col = 1e5;                 ///< yr
-  double eps = 1e-8;                  ///< Bulirsch-Stoer accuracy (swift_bs's eps)
-  double r_max_grains = 1e4;          ///< au
-  std::vector<double> betas = paper_betas;  ///< Step 2's beta (one grain of each per parent)
+  double t_age = 1e8;                            ///< yr
+  double chunk = 1e6;                            ///< yr per Step 1 chunk (checkpoint)
+  double r_max_parents = 1000.0;                 ///< au
+  double t_col = 1e5;                            ///< yr
+  double eps = 1e-8;                             ///< Bulirsch-Stoer accuracy (swift_bs's eps)
+  double r_max_grains = 1e4;                     ///< au
+  std::vector<double> betas = paper_betas;       ///< Step 2's beta (one grain of each per parent)
   double e_grid = 0.11, grid_a0 = 100.0, grid_a1 = 220.0, grid_da = 0.5;
   std::size_t segments = 1000;
-  double q = 3.5;                     ///< Dohnanyi size index
-  double a_inner_k05 = 133.0;         ///< au: the edge Step 4 compares with (and the calibration's target)
+  double q = 3.5;              ///< Dohnanyi size index
+  double a_inner_k05 = 133.0;  ///< au: the edge Step 4 compares with (and the calibration's target)
   /// The rule for e_pl (sec. 3.1.1: eq. ll gives e_forced = 0.11 at 140.7
   /// au, K05's belt), used where a planet's e is not given.
   double rule_e_forced = 0.11, rule_a = 140.7;
   unsigned threads = 1;
   std::uint64_t seed = 2009;
-  bool use_table_e_pl = true;         ///< false: the first planet's e_pl from the rule (eq. ll)
+  bool use_table_e_pl = true;  ///< false: the first planet's e_pl from the rule (eq. ll)
   /// Step 1's Hill-sphere check: at step ends only (false), or also along
   /// each particle's straight track over the last step (true; see
   /// keeler::hill_sphere_rule's lookback), as swift checks encounters.
@@ -114,8 +114,8 @@ struct settings {
   /// Step 1's time averages (sec. 3.2.2, Figs. 5 and 7): the survivors are
   /// carried on for t_window after t_age (beta = 0) and their semimajor axes
   /// averaged over samples every window_every steps.
-  double t_window = 1e5;              ///< yr
-  std::size_t window_every = 4;       ///< steps between samples
+  double t_window = 1e5;         ///< yr
+  std::size_t window_every = 4;  ///< steps between samples
   /// Sec. 3.3.2 (Fig. 9), for the 1 M_J model: beta = 0.2 and 0.4 grains
   /// taken at t_col x these factors, and the gradual release of beta = 0.2
   /// grains at this many times (0: not run).
@@ -131,18 +131,14 @@ struct settings {
 };
 
 inline double gm_star(const settings& s) { return keeler::constants::G * s.m_star; }
-inline double gm_planet(const model& m) {
-  return keeler::constants::G * m.m_pl_mj * keeler::constants::jupiter_mass;
-}
+inline double gm_planet(const model& m) { return keeler::constants::G * m.m_pl_mj * keeler::constants::jupiter_mass; }
 
 /// e_pl for which eq. (ll) gives e_forced = 0.11 at a = 140.7 au (the
 /// paper's stated rule; it gives values ~2% above Table 1, docs/secular.md).
 inline double e_pl_from_rule(const model& m, const settings& s = {}) {
   return keeler::planet_eccentricity_for_forced(m.a_pl, s.rule_e_forced, s.rule_a);
 }
-inline double e_pl(const model& m, const settings& s) {
-  return s.use_table_e_pl ? m.e_pl_table : e_pl_from_rule(m, s);
-}
+inline double e_pl(const model& m, const settings& s) { return s.use_table_e_pl ? m.e_pl_table : e_pl_from_rule(m, s); }
 
 /// The planet at periastron, varpi_pl = 0, in the x-y plane (sec. 3.1.1).
 inline keeler::cartesian_state<> planet_start(const model& m, const settings& s) {

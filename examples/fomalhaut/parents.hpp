@@ -30,11 +30,11 @@ namespace fomalhaut {
 /// (sec. 3.3.3: resonant parents meet the planet only at special phases):
 /// the moment their longitudes coincide, interpolated between the samples.
 struct conjunction {
-  std::size_t parent = 0;   ///< index in the survivors
-  double t = 0;             ///< yr
-  double e = 0;             ///< the parent's osculating e (about G M_*)
-  double f = 0;             ///< its true anomaly, rad (0: at periastron, pi: at apoastron)
-  double separation = 0;    ///< |r - r_pl|, au
+  std::size_t parent = 0;  ///< index in the survivors
+  double t = 0;            ///< yr
+  double e = 0;            ///< the parent's osculating e (about G M_*)
+  double f = 0;            ///< its true anomaly, rad (0: at periastron, pi: at apoastron)
+  double separation = 0;   ///< |r - r_pl|, au
 };
 
 /// With conjunctions (one-planet models only: the planet's orbit is then a
@@ -42,8 +42,8 @@ struct conjunction {
 /// with the planet during the window is recorded.
 inline std::vector<double> time_averaged_a(const settings& s, const step1_result& s1,
                                            std::vector<conjunction>* conjunctions = nullptr) {
-  keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star(s), s1.planets, s1.t),
-                           {.dt = s.dt, .threads = s.threads}, keeler::no_force{}, parents_removal(s));
+  keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star(s), s1.planets, s1.t), {.dt = s.dt, .threads = s.threads},
+                           keeler::no_force{}, parents_removal(s));
   const std::size_t n = s1.survivors.size();
   std::unordered_map<std::int64_t, std::size_t> index;
   for (std::size_t i = 0; i < n; ++i) index[s1.survivors.id(i)] = i;
@@ -66,7 +66,8 @@ inline std::vector<double> time_averaged_a(const settings& s, const step1_result
       samples[k] += 1;
       if (!conjunctions) continue;
       const auto st = p.state(i);
-      const double dlon = std::remainder(std::atan2(st.r.y(), st.r.x()) - std::atan2(pl.r.y(), pl.r.x()), 2 * std::numbers::pi);
+      const double dlon =
+          std::remainder(std::atan2(st.r.y(), st.r.x()) - std::atan2(pl.r.y(), pl.r.x()), 2 * std::numbers::pi);
       const last_sample now{t, dlon, el.e, el.f, (st.r - pl.r).norm()};
       const auto& was = last[k];
       // A sign change of the longitude difference that is not its wrap at +-pi.
@@ -93,10 +94,10 @@ inline double resonance_a(const model& m, const settings& s, int p, int q) {
 
 /// How empty a resonance is in a set of time-averaged semimajor axes.
 struct resonance_count {
-  int p = 0, q = 0;      ///< the p:q resonance
-  double a = 0;          ///< where it lies (au)
-  double count = 0;      ///< averaged a within +- half_width of it
-  double expected = 0;   ///< the count the band around it (+- band, the window left out) predicts
+  int p = 0, q = 0;     ///< the p:q resonance
+  double a = 0;         ///< where it lies (au)
+  double count = 0;     ///< averaged a within +- half_width of it
+  double expected = 0;  ///< the count the band around it (+- band, the window left out) predicts
 };
 
 /// For each exterior resonance p:q, order p - q from 1 to max_order, p up to
@@ -104,9 +105,10 @@ struct resonance_count {
 /// within +- half_width of it against the number the neighbouring band
 /// predicts. count / expected well below 1 is a gap (Fig. 5's Kirkwood-like
 /// gaps); above 1, a resonance the parents occupy (Fig. 10).
-inline std::vector<resonance_count> resonance_counts(const model& m, const settings& s, const std::vector<double>& mean_a,
-                                                     double a0, double a1, double half_width = 0.15,
-                                                     double band = 1.0, int max_order = 4, int max_p = 13) {
+inline std::vector<resonance_count> resonance_counts(const model& m, const settings& s,
+                                                     const std::vector<double>& mean_a, double a0, double a1,
+                                                     double half_width = 0.15, double band = 1.0, int max_order = 4,
+                                                     int max_p = 13) {
   std::vector<resonance_count> out;
   for (int p = 2; p <= max_p; ++p)
     for (int q = std::max(1, p - max_order); q < p; ++q) {
@@ -142,13 +144,13 @@ inline double rise_width(const keeler::eccentric_grid<>& g, const std::vector<do
 
 /// What the example reads off Step 1's parents (Figs. 5-8, 10-11).
 struct parents_summary {
-  double inclination_raised = 0;  // fraction of parents with i - i0 > 0.0025
-  double zone_edge = 0;           // a_pl (1 + 2 mu^(2/7)), the chaotic zone's edge (Fig. 5's caption)
-  double inside_zone = 0;         // fraction of survivors with <a> inside it
-  std::size_t near_edge = 0;      // survivors with <a> in 132-133.1 au (sec. 3.2.2)
-  double near_edge_raised = 0;    // the fraction of those with i - i0 > 0.0025 (paper: 10% for 1 M_J)
-  std::vector<resonance_count> resonances;  // exterior resonances beyond the zone's edge (Fig. 5)
-  double free_e_median = 0, free_e_q90 = 0;  // |e - e_forced(<a>)| of the belt's survivors at t_age (Fig. 6)
+  double inclination_raised = 0;              // fraction of parents with i - i0 > 0.0025
+  double zone_edge = 0;                       // a_pl (1 + 2 mu^(2/7)), the chaotic zone's edge (Fig. 5's caption)
+  double inside_zone = 0;                     // fraction of survivors with <a> inside it
+  std::size_t near_edge = 0;                  // survivors with <a> in 132-133.1 au (sec. 3.2.2)
+  double near_edge_raised = 0;                // the fraction of those with i - i0 > 0.0025 (paper: 10% for 1 M_J)
+  std::vector<resonance_count> resonances;    // exterior resonances beyond the zone's edge (Fig. 5)
+  double free_e_median = 0, free_e_q90 = 0;   // |e - e_forced(<a>)| of the belt's survivors at t_age (Fig. 6)
   double free_e_inner = 0, free_e_outer = 0;  // medians for <a> in 134-136 and 138-140 au
   std::size_t belt_survivors = 0;             // survivors with <a> < 150 au
   double aligned_15 = 0;                      // the fraction of those with |varpi| <= 15 deg
@@ -182,9 +184,8 @@ inline double quantile(std::vector<double> v, double q) {
 /// few scattered far out, with large e, would dominate a mean); medians
 /// overall and in two bands of <a>, to tell a dispersion that grows with
 /// M_pl from selection by survival.
-inline keeler::csv_table summarize_orbits(parents_summary& r, const model& m, const settings& s,
-                                          const step1_result& s1, const std::vector<double>& inc0,
-                                          const std::vector<double>& mean_a) {
+inline keeler::csv_table summarize_orbits(parents_summary& r, const model& m, const settings& s, const step1_result& s1,
+                                          const std::vector<double>& inc0, const std::vector<double>& mean_a) {
   keeler::csv_table avg;
   avg.names = {"id", "a_mean", "a", "e", "inc0", "inc", "delta_i"};
   avg.columns.assign(avg.names.size(), {});
@@ -238,7 +239,8 @@ inline void summarize_conjunctions(parents_summary& r, const model& m, const set
   ct.names = {"id", "a_mean", "t", "e", "f", "separation"};
   ct.columns.assign(ct.names.size(), {});
   for (const auto& c : conj) {
-    for (std::size_t q = 0; const double v : {double(s1.survivors.id(c.parent)), mean_a[c.parent], c.t, c.e, c.f, c.separation})
+    for (std::size_t q = 0;
+         const double v : {double(s1.survivors.id(c.parent)), mean_a[c.parent], c.t, c.e, c.f, c.separation})
       ct.columns[q++].push_back(v);
     r.conj_min_sep_all = std::isnan(r.conj_min_sep_all) ? c.separation : std::min(r.conj_min_sep_all, c.separation);
     if (std::abs(mean_a[c.parent] - a76) > 0.15 || c.e < r.conj_e) continue;
@@ -285,9 +287,11 @@ inline void summarize_parents_edge(parents_summary& r, const model& m, const set
     const auto cut_density = cut.empty() ? std::vector<double>(g.size(), 0.0) : surface_density(s, cut);
     r.parents_edge = keeler::measure_profile(g, all_density);
     r.parents_width = rise_width(g, all_density);
-    if (!cut.empty()) r.parents_cut_edge = keeler::measure_profile(g, cut_density), r.parents_cut_width = rise_width(g, cut_density);
+    if (!cut.empty())
+      r.parents_cut_edge = keeler::measure_profile(g, cut_density), r.parents_cut_width = rise_width(g, cut_density);
     for (std::size_t i = 0; i < g.size(); ++i)
-      for (std::size_t q = 0; const double v : {g.centre(i), all_density[i], cut_density[i]}) pp.columns[q++].push_back(v);
+      for (std::size_t q = 0; const double v : {g.centre(i), all_density[i], cut_density[i]})
+        pp.columns[q++].push_back(v);
   }
   on_root([&] { keeler::write_csv((dir / "parents_profile.csv").string(), pp); });
 }

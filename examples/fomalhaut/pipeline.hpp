@@ -72,12 +72,12 @@ inline keeler::particle_batch<> parents_start(const model& m, const settings& s,
 // ---- Step 1 ----------------------------------------------------------------
 
 struct step1_result {
-  keeler::particle_batch<> survivors;       ///< heliocentric at t_age
-  keeler::cartesian_state<> planet;         ///< the first planet, heliocentric at t_age
+  keeler::particle_batch<> survivors;           ///< heliocentric at t_age
+  keeler::cartesian_state<> planet;             ///< the first planet, heliocentric at t_age
   std::vector<keeler::massive_body<>> planets;  ///< all of them at t_age
   std::vector<keeler::removal_record<>> removals;
-  double t = 0;                              ///< time reached (t_age)
-  std::size_t chunks_run = 0;                ///< chunks computed by this call (0: all from files)
+  double t = 0;                ///< time reached (t_age)
+  std::size_t chunks_run = 0;  ///< chunks computed by this call (0: all from files)
 };
 
 /// The star and the planet at the start (periastron, varpi_pl = 0), to be
@@ -117,19 +117,19 @@ inline step1_result run_step1(const model& m, const settings& s, const fs::path&
   // The run's own fingerprint has the integrator, dt, the masses, the span,
   // the chunk and N; the initial conditions' seed and the planet's orbit
   // are added here.
-  const auto run = run_chunks(
-      wh, parents_start(m, s), 0.0, s.t_age,
-      {.dir = dir / "step1",
-       .chunk = chunk,
-       .fingerprint = step1_fingerprint(m, s),
-       .max_chunks = max_chunks,
-       .on_chunk = [&](const keeler::chunk_report<>& c) {
-         // A line about every 10% of the run (and at its end): time, survivors, ETA.
-         const std::uint64_t every = std::max<std::uint64_t>(1, c.chunks_total / 10);
-         if (progress && s.progress && (c.chunks_done % every == 0 || c.chunks_done == c.chunks_total))
-           std::printf("  Step 1: %.3g of %.3g yr, %zu parents left, %.1f s, about %.1f s to go\n", c.t, s.t_age,
-                       c.particles, c.seconds, c.seconds_left);
-       }});
+  const auto run =
+      run_chunks(wh, parents_start(m, s), 0.0, s.t_age,
+                 {.dir = dir / "step1",
+                  .chunk = chunk,
+                  .fingerprint = step1_fingerprint(m, s),
+                  .max_chunks = max_chunks,
+                  .on_chunk = [&](const keeler::chunk_report<>& c) {
+                    // A line about every 10% of the run (and at its end): time, survivors, ETA.
+                    const std::uint64_t every = std::max<std::uint64_t>(1, c.chunks_total / 10);
+                    if (progress && s.progress && (c.chunks_done % every == 0 || c.chunks_done == c.chunks_total))
+                      std::printf("  Step 1: %.3g of %.3g yr, %zu parents left, %.1f s, about %.1f s to go\n", c.t,
+                                  s.t_age, c.particles, c.seconds, c.seconds_left);
+                  }});
   step1_result r;
   r.survivors = run.particles;
   r.planet = wh.system().planet(0).heliocentric;
@@ -201,8 +201,9 @@ inline auto grain_integrator(const settings& s, const std::vector<keeler::massiv
 /// all of Step 2 fills them (the chunks read from a checkpoint are not
 /// observed again).
 inline keeler::particle_batch<> run_step2(const settings& s, const keeler::particle_batch<>& parents,
-                                          const std::vector<keeler::massive_body<>>& planets, const std::vector<double>& beta_list,
-                                          const fs::path& dir, std::vector<keeler::removal_record<>>* removed = nullptr,
+                                          const std::vector<keeler::massive_body<>>& planets,
+                                          const std::vector<double>& beta_list, const fs::path& dir,
+                                          std::vector<keeler::removal_record<>>* removed = nullptr,
                                           grain_record* record = nullptr) {
   keeler::particle_batch<> grains;
   grains.reserve(parents.size() * beta_list.size());
@@ -253,9 +254,9 @@ inline std::vector<double> surface_density(const settings& s, const keeler::part
 /// What Step 4 compares, per model.
 struct edge_measures {
   keeler::profile_measures<> tau;  ///< peak, a_half, delta
-  double coefficient = 0;           ///< (a_half - a_pl) / (mu^(2/7) a_pl), eq. (mine)
-  double hill_separation = 0;       ///< (a_half - a_pl) / R_H, R_H = (mu/3)^(1/3) a_pl
-  double apocentre = 0;             ///< a_pl (1 + e_pl)
+  double coefficient = 0;          ///< (a_half - a_pl) / (mu^(2/7) a_pl), eq. (mine)
+  double hill_separation = 0;      ///< (a_half - a_pl) / R_H, R_H = (mu/3)^(1/3) a_pl
+  double apocentre = 0;            ///< a_pl (1 + e_pl)
 };
 
 inline edge_measures measure_edge(const model& m, const settings& s, const std::vector<double>& tau) {
@@ -267,6 +268,5 @@ inline edge_measures measure_edge(const model& m, const settings& s, const std::
   e.apocentre = m.a_pl * (1 + e_pl(m, s));
   return e;
 }
-
 
 }  // namespace fomalhaut

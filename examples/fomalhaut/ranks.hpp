@@ -57,7 +57,8 @@ void on_root(F&& f) {
 /// Rows (id, x, y, z, vx, vy, vz, beta) in a .npy file (keeler::batch_rows).
 inline void write_batch(const fs::path& path, const keeler::particle_batch<>& b) {
   const auto rows = keeler::batch_rows(b);
-  on_root([&] { keeler::write_npy(path.string(), rows.data, rows.shape); });  // a failure or a crash leaves the old file
+  on_root(
+      [&] { keeler::write_npy(path.string(), rows.data, rows.shape); });  // a failure or a crash leaves the old file
 }
 
 inline keeler::particle_batch<> read_batch(const fs::path& path) {

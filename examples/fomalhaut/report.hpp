@@ -34,11 +34,16 @@ inline void write_summary_csv(const fs::path& out, const settings& s, const resu
     t.names.push_back(n);
   t.columns.assign(t.names.size(), {});
   for (const auto& r : rs) {
-    std::vector<double> row = {r.m.m_pl_mj, r.m.a_pl, r.e_pl_used, r.m.e_pl_table, r.e_pl_rule,
-                               double(r.survivors), double(r.m.survivors_paper)};
+    std::vector<double> row = {r.m.m_pl_mj,
+                               r.m.a_pl,
+                               r.e_pl_used,
+                               r.m.e_pl_table,
+                               r.e_pl_rule,
+                               double(r.survivors),
+                               double(r.m.survivors_paper)};
     for (auto n : r.grains) row.push_back(double(n));
-    for (double v : {r.edge.tau.a_half, r.edge.tau.a_peak, r.edge.tau.delta, r.edge.coefficient,
-                     r.edge.hill_separation, r.edge.apocentre, r.inclination_raised, r.t_step1, r.t_step2})
+    for (double v : {r.edge.tau.a_half, r.edge.tau.a_peak, r.edge.tau.delta, r.edge.coefficient, r.edge.hill_separation,
+                     r.edge.apocentre, r.inclination_raised, r.t_step1, r.t_step2})
       row.push_back(v);
     for (std::size_t q = 0; q < row.size(); ++q) t.columns[q].push_back(row[q]);
   }
@@ -48,15 +53,17 @@ inline void write_summary_csv(const fs::path& out, const settings& s, const resu
 /// The report's title, the run's settings and its models.
 inline void header(std::ostringstream& md, const std::string& preset, const fs::path& config, const settings& s,
                    const results& rs) {
-  md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, run `" << preset << "` (" << config.lexically_proximate(fs::current_path()).string() << ")\n\n"
+  md << "# Fomalhaut: Chiang et al. (2009), Steps 1-4, run `" << preset << "` ("
+     << config.lexically_proximate(fs::current_path()).string() << ")\n\n"
      << "N_tp(0) = " << s.particles << ", t_age = " << s.t_age << " yr, t_col = " << s.t_col
-     << " yr, dt = " << fmt(s.dt / keeler::constants::day, "%g") << " d, BS eps = " << s.eps << ", seed " << s.seed << ", e_pl from "
-     << (s.use_table_e_pl ? "the run's file (Table 1 for the paper)" : "eq. (ll)'s rule") << ", Hill sphere checked "
-     << (s.hill_within_step ? "along each step's track" : "at step ends") << ".\n\n";
+     << " yr, dt = " << fmt(s.dt / keeler::constants::day, "%g") << " d, BS eps = " << s.eps << ", seed " << s.seed
+     << ", e_pl from " << (s.use_table_e_pl ? "the run's file (Table 1 for the paper)" : "eq. (ll)'s rule")
+     << ", Hill sphere checked " << (s.hill_within_step ? "along each step's track" : "at step ends") << ".\n\n";
   md << "Models (their output directories):";
   for (const auto& r : rs) {
     md << " `" << model_name(r.m) << "` (" << r.m.m_pl_mj << " M_J at " << r.m.a_pl << " au, e " << r.e_pl_used;
-    for (const auto& p : r.m.others) md << "; " << p.m_mj << " M_J at " << p.a << " au, e " << p.e << ", varpi " << p.varpi;
+    for (const auto& p : r.m.others)
+      md << "; " << p.m_mj << " M_J at " << p.a << " au, e " << p.e << ", varpi " << p.varpi;
     md << ")" << (&r == &rs.back() ? ".\n\n" : ",");
   }
   if (s.particles != 10000 || s.t_age != 1e8 || s.t_col != 1e5)
@@ -66,8 +73,7 @@ inline void header(std::ostringstream& md, const std::string& preset, const fs::
 
 /// Table 1: stable parents and grains per beta, ours beside the paper's.
 inline void table1(std::ostringstream& md, const results& rs) {
-  md
-     << "| M_pl (M_J) | a_pl (au) | e_pl Table 1 | e_pl eq. (ll) | stable parents, paper | ours |"
+  md << "| M_pl (M_J) | a_pl (au) | e_pl Table 1 | e_pl eq. (ll) | stable parents, paper | ours |"
         " grains per beta 0 ... 0.4, paper | ours |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rs) {
     md << "| " << r.m.m_pl_mj << " | " << r.m.a_pl << " | " << r.m.e_pl_table << " | " << fmt(r.e_pl_rule, "%.4f")
@@ -109,8 +115,8 @@ inline void averaged_a_table(std::ostringstream& md, const settings& s, const re
     for (const auto& x : r.resonances) {
       if (x.expected < 3) continue;
       const double ratio = x.count / x.expected;
-      const std::string item = std::to_string(x.p) + ":" + std::to_string(x.q) + " at " + fmt(x.a, "%.1f") +
-                               " au (" + fmt(x.count, "%.0f") + "/" + fmt(x.expected, "%.1f") + ")";
+      const std::string item = std::to_string(x.p) + ":" + std::to_string(x.q) + " at " + fmt(x.a, "%.1f") + " au (" +
+                               fmt(x.count, "%.0f") + "/" + fmt(x.expected, "%.1f") + ")";
       if (ratio < 0.5) gaps += (gaps.empty() ? "" : ", ") + item;
       if (ratio > 1.5) full += (full.empty() ? "" : ", ") + item;
     }
@@ -127,7 +133,8 @@ inline void eccentricity_table(std::ostringstream& md, const results& rs) {
         "|e - e_forced(<a>)| (forced from eq. ll at each parent's <a>, along varpi = 0) and the apsidal alignment "
         "(paper: \"deviating by less than +-15 deg in most cases\", the free eccentricities' dispersion growing "
         "with M_pl).\n\n"
-        "| M_pl (M_J) | survivors, <a> < 150 au | free e: median | 90% | median, <a> 134-136 au | median, <a> 138-140 au |"
+        "| M_pl (M_J) | survivors, <a> < 150 au | free e: median | 90% | median, <a> 134-136 au | median, <a> 138-140 "
+        "au |"
         " abs(varpi) <= 15 deg |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : rs)
     md << "| " << r.m.m_pl_mj << " | " << r.belt_survivors << " | " << fmt(r.free_e_median, "%.4f") << " | "
@@ -157,8 +164,9 @@ inline void parents_edge_table(std::ostringstream& md, const results& rs) {
        << (has_cut ? fmt(r.parents_cut_width, "%.2f") : std::string("—")) << " |\n";
   }
   if (low && high && low->parents_cut > 0 && high->parents_cut > 0)
-    md << "\n10 M_J over 0.3 M_J (Q06: 4.5): all parents delta " << fmt(high->parents_edge.delta / low->parents_edge.delta, "%.2f")
-       << "x, width " << fmt(high->parents_width / low->parents_width, "%.2f") << "x; cut delta "
+    md << "\n10 M_J over 0.3 M_J (Q06: 4.5): all parents delta "
+       << fmt(high->parents_edge.delta / low->parents_edge.delta, "%.2f") << "x, width "
+       << fmt(high->parents_width / low->parents_width, "%.2f") << "x; cut delta "
        << fmt(high->parents_cut_edge.delta / low->parents_cut_edge.delta, "%.2f") << "x, width "
        << fmt(high->parents_cut_width / low->parents_cut_width, "%.2f") << "x.\n";
 }
@@ -180,7 +188,8 @@ inline void profiles_table(std::ostringstream& md, const settings& s, const resu
   auto mean_over = [&](const std::vector<double>& f, double a0, double a1) { return mean_in(g, f, a0, a1); };
   md << "\nThe profiles' claims (secs. 3.2.1-3.2.2, Figs. 2 and 3): delta of every N_beta (paper: for <= 1 M_J "
         "\"comparably sharp\"), the largest difference of N_0.00625 from N_0 (peak-normalized) and the shift of its "
-        "half-maximum radius (paper: nearly identical), and tau against K05: the mean of tau / K05 over 140-158 au (K05's outer edge; paper: 10 M_J about twice K05 at 140-160 au), "
+        "half-maximum radius (paper: nearly identical), and tau against K05: the mean of tau / K05 over 140-158 au "
+        "(K05's outer edge; paper: 10 M_J about twice K05 at 140-160 au), "
         "the mean tau (peak 1) over 110-120 au (paper: 10 M_J's tail inside 120 au).\n\n| M_pl (M_J) |";
   for (double b : betas) md << " delta N_" << b << " |";
   md << " N_0.00625 - N_0 | tau / K05, 140-160 au | tau, 110-120 au |\n|---|";
@@ -194,9 +203,11 @@ inline void profiles_table(std::ostringstream& md, const settings& s, const resu
     for (std::size_t i = 0; i < g.size(); ++i)
       if (k05[i] > 0) ratio[i] = r.tau[i] / k05[i];
     md << " " << fmt(largest_difference(r.profiles[1].density, r.profiles[0].density), "%.3f") << ", a_half "
-       << fmt(keeler::measure_profile(g, r.profiles[1].density).a_half - keeler::measure_profile(g, r.profiles[0].density).a_half, "%+.2f")
-       << " au | "
-       << fmt(mean_over(ratio, 140, 160), "%.2f") << " | " << fmt(mean_over(r.tau, 110, 120), "%.4f") << " |\n";
+       << fmt(keeler::measure_profile(g, r.profiles[1].density).a_half -
+                  keeler::measure_profile(g, r.profiles[0].density).a_half,
+              "%+.2f")
+       << " au | " << fmt(mean_over(ratio, 140, 160), "%.2f") << " | " << fmt(mean_over(r.tau, 110, 120), "%.4f")
+       << " |\n";
   }
   double identical = 0;
   std::string pair;
@@ -251,7 +262,8 @@ inline void tcol_section(std::ostringstream& md, const settings& s, const result
        << " M_J: grains released at t_age and taken at each t_col (paper: \"practically identical\", but for a ~1 au "
           "inward shift of beta = 0.2 at 3x10^5 yr by PR drag). Difference: the largest over the grid of the "
           "peak-normalized profile minus the one at t_col = "
-       << fmt(s.t_col, "%g") << " yr.\n\n| beta | t_col (yr) | grains | a_half (au) | largest difference | mean a (au) |\n"
+       << fmt(s.t_col, "%g")
+       << " yr.\n\n| beta | t_col (yr) | grains | a_half (au) | largest difference | mean a (au) |\n"
        << "|---|---|---|---|---|---|\n";
     for (std::size_t b = 0; b < r.tcol.betas.size(); ++b)
       for (std::size_t k = 0; k < r.tcol.t_cols.size(); ++k) {
@@ -271,8 +283,9 @@ inline void tcol_section(std::ostringstream& md, const settings& s, const result
          << " au (orbit-averaged PR drag, Burns et al. 1979 eq. 47, from the grains at t_col: "
          << fmt(r.tcol.pr_predicted_mean_a[b] - r.tcol.mean_a[b][standard], "%.2f") << " au) and a_half by "
          << fmt(r.tcol_a_half[b][last] - r.tcol_a_half[b][standard], "%.2f") << " au. ";
-    md << "The leg to t_col gives Step 2's beta = 0.2 profile " << (r.tcol_matches_step2 ? "bit for bit" : "NOT bit for bit")
-       << ".\n\nGradual release of beta = 0.2 grains at " << s.releases
+    md << "The leg to t_col gives Step 2's beta = 0.2 profile "
+       << (r.tcol_matches_step2 ? "bit for bit" : "NOT bit for bit") << ".\n\nGradual release of beta = 0.2 grains at "
+       << s.releases
        << " times over t_col (the parents carried on with beta = 0 to each): the largest difference of the "
           "peak-normalized sum from the single release "
        << fmt(r.gradual_largest_difference, "%.3f") << " (paper: \"nearly indistinguishable\"); a_half "
@@ -283,16 +296,22 @@ inline void tcol_section(std::ostringstream& md, const settings& s, const result
 
 /// Sec. 3.3.3: the resonant parents' conjunctions with the planet.
 inline void conjunctions(std::ostringstream& md, const settings& s, const model_result& q) {
-  md << ".\n\nConjunctions with the planet during the " << fmt(s.t_window, "%g") << " yr window after t_age "
-        "(`resonant_" << model_name(q.m) << "/conjunctions.csv`; paper: for a 7:6 parent at its largest e, \"conjunctions never "
-        "occur at periastron ... they occur instead 180 degrees away, at apoapse, when the bodies are well separated by "
-        "about 27 AU\"): of the 7:6 parents (<a> within 0.15 au of " << fmt(resonance_a(q.m, s, 7, 6), "%.1f")
-     << " au) with e >= " << fmt(q.conj_e, "%.3f") << " (0.8 x 2 e_forced), " << q.conj_parents << " parents had "
-     << q.conj_count << " conjunctions; within 45 deg of the parent's periastron: "
-     << fmt(100 * q.conj_near_peri, "%.1f") << "%; median |f| " << fmt(q.conj_median_f * 180 / std::numbers::pi, "%.0f")
-     << " deg; separation median " << fmt(q.conj_median_sep, "%.1f") << " au, least " << fmt(q.conj_min_sep, "%.1f")
+  md << ".\n\nConjunctions with the planet during the " << fmt(s.t_window, "%g")
+     << " yr window after t_age "
+        "(`resonant_"
+     << model_name(q.m)
+     << "/conjunctions.csv`; paper: for a 7:6 parent at its largest e, \"conjunctions never "
+        "occur at periastron ... they occur instead 180 degrees away, at apoapse, when the bodies are well separated "
+        "by "
+        "about 27 AU\"): of the 7:6 parents (<a> within 0.15 au of "
+     << fmt(resonance_a(q.m, s, 7, 6), "%.1f") << " au) with e >= " << fmt(q.conj_e, "%.3f") << " (0.8 x 2 e_forced), "
+     << q.conj_parents << " parents had " << q.conj_count
+     << " conjunctions; within 45 deg of the parent's periastron: " << fmt(100 * q.conj_near_peri, "%.1f")
+     << "%; median |f| " << fmt(q.conj_median_f * 180 / std::numbers::pi, "%.0f") << " deg; separation median "
+     << fmt(q.conj_median_sep, "%.1f") << " au, least " << fmt(q.conj_min_sep, "%.1f")
      << " au. The closest conjunction of any survivor: " << fmt(q.conj_min_sep_all, "%.1f") << " au ("
-     << fmt(q.conj_min_sep_all / (std::cbrt(q.m.m_pl_mj * keeler::constants::jupiter_mass / s.m_star / 3) * q.m.a_pl), "%.1f")
+     << fmt(q.conj_min_sep_all / (std::cbrt(q.m.m_pl_mj * keeler::constants::jupiter_mass / s.m_star / 3) * q.m.a_pl),
+            "%.1f")
      << " R_H). Wall time " << fmt(q.t_step1, "%.1f") << " s + " << fmt(q.t_step2, "%.1f") << " s.\n";
 }
 
@@ -312,7 +331,8 @@ inline void resonant_section(std::ostringstream& md, const settings& s, const re
     for (auto [p, qq] : {std::pair{7, 6}, {6, 5}, {5, 4}, {9, 7}, {4, 3}})
       if (x.p == p && x.q == qq)
         md << "| " << p << ":" << qq << " | " << fmt(x.a, "%.1f") << " | " << fmt(x.count, "%.0f") << " | "
-           << fmt(x.expected, "%.1f") << " | " << (x.expected > 0 ? fmt(x.count / x.expected, "%.2f") : std::string("—")) << " |\n";
+           << fmt(x.expected, "%.1f") << " | "
+           << (x.expected > 0 ? fmt(x.count / x.expected, "%.2f") : std::string("—")) << " |\n";
   // Occupied: at least 5 parents and more than 1.5 times the
   // neighbourhood's count (here mostly empty: or than 1.5).
   std::string full;
@@ -323,20 +343,21 @@ inline void resonant_section(std::ostringstream& md, const settings& s, const re
   };
   for (const auto& x : q.resonances)
     if (x.count >= 5 && x.count > 1.5 * std::max(x.expected, 1.0))
-      full += (full.empty() ? "" : ", ") + std::to_string(x.p) + ":" + std::to_string(x.q) + " at " +
-              fmt(x.a, "%.1f") + " (" + fmt(x.count, "%.0f") + ")";
+      full += (full.empty() ? "" : ", ") + std::to_string(x.p) + ":" + std::to_string(x.q) + " at " + fmt(x.a, "%.1f") +
+              " (" + fmt(x.count, "%.0f") + ")";
   md << "\nAll occupied (>= 5 parents and > 1.5 times the neighbourhood's count, or 1.5): "
      << (full.empty() ? "none" : full) << "; " << fmt(in_resonances(q), "%.1f")
      << "% of the survivors have <a> within 0.15 au of an exterior p:q resonance (p <= 13, order <= 4)";
   if (standard) md << " (forced start: " << fmt(in_resonances(*standard), "%.1f") << "%)";
-  md << ". The largest e of a survivor at t_age: "
-     << fmt(q.e_max, "%.3f") << ", against 2 e_forced = " << fmt(2 * q.e_forced_at_e_max, "%.3f")
+  md << ". The largest e of a survivor at t_age: " << fmt(q.e_max, "%.3f")
+     << ", against 2 e_forced = " << fmt(2 * q.e_forced_at_e_max, "%.3f")
      << " at its <a> (paper: max e = 2 e_forced ~ 0.22). tau: a_half " << fmt(q.edge.tau.a_half, "%.2f")
      << " au, delta " << fmt(q.edge.tau.delta, "%.3f") << ", edge width (10% to 90%) " << fmt(q.tau_width, "%.1f")
      << " au";
   if (standard)
-    md << "; the forced start: " << fmt(standard->edge.tau.a_half, "%.2f") << " au, " << fmt(standard->edge.tau.delta, "%.3f")
-       << ", " << fmt(standard->tau_width, "%.1f") << " au (paper: the resonant profile \"far too broad\")";
+    md << "; the forced start: " << fmt(standard->edge.tau.a_half, "%.2f") << " au, "
+       << fmt(standard->edge.tau.delta, "%.3f") << ", " << fmt(standard->tau_width, "%.1f")
+       << " au (paper: the resonant profile \"far too broad\")";
   conjunctions(md, s, q);
 }
 

@@ -26,7 +26,7 @@ struct model_result : parents_summary, tcol_summary {
   edge_measures edge;
   double tau_width = 0;                                // tau's inner edge, 10% to 90% of its peak (au)
   std::vector<keeler::beta_profile<double>> profiles;  // N_beta (Step 3)
-  std::vector<double> tau;                              // normalized to its peak
+  std::vector<double> tau;                             // normalized to its peak
   double t_step1 = 0, t_step2 = 0;
 };
 
@@ -34,8 +34,8 @@ namespace detail {
 
 /// The line that opens a model's output.
 inline void announce(const model& m, const settings& s, const model_result& r) {
-  std::cout << "\n== " << model_name(m) << ": " << m.m_pl_mj << " M_J, a_pl = " << m.a_pl << " au, e_pl = " << r.e_pl_used
-            << (s.use_table_e_pl ? "" : " (eq. ll rule)");
+  std::cout << "\n== " << model_name(m) << ": " << m.m_pl_mj << " M_J, a_pl = " << m.a_pl
+            << " au, e_pl = " << r.e_pl_used << (s.use_table_e_pl ? "" : " (eq. ll rule)");
   for (const auto& p : m.others) std::cout << "; and " << p.m_mj << " M_J at " << p.a << " au, e = " << p.e;
   std::cout << (s.circular_parents ? ", parents on circular orbits (sec. 3.3.3)" : "") << "\n";
 }
@@ -53,16 +53,15 @@ inline step1_result step1_of(model_result& r, const model& m, const settings& s,
       fs::remove(dir / "grains_beta0.1_t10000.npy");
       fs::remove(dir / "trajectory_beta0.1.npy");
     });
-  std::cout << "Step 1: " << r.survivors << " of " << s.particles << " parents stable after " << s1.t
-            << " yr (" << fmt(r.t_step1, "%.1f") << " s" << (s1.chunks_run == 0 ? ", from checkpoint" : "")
-            << ")\n";
+  std::cout << "Step 1: " << r.survivors << " of " << s.particles << " parents stable after " << s1.t << " yr ("
+            << fmt(r.t_step1, "%.1f") << " s" << (s1.chunks_run == 0 ? ", from checkpoint" : "") << ")\n";
   return s1;
 }
 
 /// Steps 2 and 3: all beta in one run, then each beta's wires; each beta's
 /// grains in grains_beta<b>.npy, Fig. 6's record of the beta = 0.1 grains.
-inline std::vector<keeler::beta_profile<double>> steps2_3_of(model_result& r, const settings& s,
-                                                             const step1_result& s1, const fs::path& dir) {
+inline std::vector<keeler::beta_profile<double>> steps2_3_of(model_result& r, const settings& s, const step1_result& s1,
+                                                             const fs::path& dir) {
   const auto t0 = std::chrono::steady_clock::now();
   // Fig. 6 wants the beta = 0.1 grains observed from their release on: a
   // Step 2 whose observations are not on the disk is run again from the start.
@@ -100,10 +99,11 @@ inline void step4_of(model_result& r, const model& m, const settings& s,
   r.tau_width = rise_width(grid(s), tau);
   r.profiles = profiles;
   r.tau = normalized(tau);
-  std::cout << "Step 4: half-maximum radius " << fmt(r.edge.tau.a_half, "%.2f") << " au (edge.a_inner, K05's for Fomalhaut: "
-            << s.a_inner_k05 << "), peak at " << fmt(r.edge.tau.a_peak, "%.2f") << " au, delta = "
-            << fmt(r.edge.tau.delta, "%.3f") << ", (a_half - a_pl) / (mu^(2/7) a_pl) = "
-            << fmt(r.edge.coefficient, "%.3f") << ", " << fmt(r.edge.hill_separation, "%.2f") << " R_H\n";
+  std::cout << "Step 4: half-maximum radius " << fmt(r.edge.tau.a_half, "%.2f")
+            << " au (edge.a_inner, K05's for Fomalhaut: " << s.a_inner_k05 << "), peak at "
+            << fmt(r.edge.tau.a_peak, "%.2f") << " au, delta = " << fmt(r.edge.tau.delta, "%.3f")
+            << ", (a_half - a_pl) / (mu^(2/7) a_pl) = " << fmt(r.edge.coefficient, "%.3f") << ", "
+            << fmt(r.edge.hill_separation, "%.2f") << " R_H\n";
 }
 
 /// profiles.csv (a, N_beta per beta, tau / peak, K05) and planet.csv (the
@@ -130,7 +130,8 @@ inline void write_profiles(const model_result& r, const settings& s, const step1
   on_root([&] {
     keeler::csv_table pl;
     pl.names = {"x", "y", "z", "vx", "vy", "vz"};
-    for (double v : {s1.planet.r.x(), s1.planet.r.y(), s1.planet.r.z(), s1.planet.v.x(), s1.planet.v.y(), s1.planet.v.z()})
+    for (double v :
+         {s1.planet.r.x(), s1.planet.r.y(), s1.planet.r.z(), s1.planet.v.x(), s1.planet.v.y(), s1.planet.v.z()})
       pl.columns.push_back({v});
     keeler::write_csv((dir / "planet.csv").string(), pl);
   });

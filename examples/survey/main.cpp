@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
     const auto entries = keeler::mpi::survey(ms.size(), run);
     for (std::size_t k = 0; k < entries.size(); ++k) {
       const auto& e = entries[k];
-      std::cout << "model " << k << " (rank " << e.rank << ", " << e.seconds << " s): "
-                << (e.ok ? "ok" : "failed: " + e.text) << "\n";
+      std::cout << "model " << k << " (rank " << e.rank << ", " << e.seconds
+                << " s): " << (e.ok ? "ok" : "failed: " + e.text) << "\n";
       rows.push_back(e.ok ? e.text : survey::failed_row(ms[k], e.text));
       failed += !e.ok;
     }
@@ -69,8 +69,8 @@ int main(int argc, char** argv) {
       const auto w0 = std::chrono::steady_clock::now();
       try {
         rows.push_back(run(m.index));
-        std::cout << "model " << m.index << " (" << std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count()
-                  << " s): ok\n";
+        std::cout << "model " << m.index << " ("
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() << " s): ok\n";
       } catch (const std::exception& e) {
         rows.push_back(survey::failed_row(m, e.what()));
         std::cout << "model " << m.index << ": failed: " << e.what() << "\n";

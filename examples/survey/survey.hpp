@@ -34,7 +34,7 @@ struct settings {
   double r_star = 0.00465;    ///< au (the Sun's radius)
   std::size_t particles = 0;  ///< per model
   double a_min = 0, a_max = 0, i_max = 0;
-  bool forced = true;         ///< e, varpi: the planet's forced values (eq. ll); false: circular
+  bool forced = true;  ///< e, varpi: the planet's forced values (eq. ll); false: circular
   double t_end = 0, dt = 0, chunk = 0, r_max = 0;
   unsigned threads = 1;
   std::vector<double> masses, a_pl, e_pl;  ///< M_J, au, -
@@ -44,9 +44,10 @@ struct settings {
 /// The settings of a config file; keeler::invalid_input naming the file,
 /// the key and the rule for a missing, unknown or out-of-range value.
 inline settings read_settings(const fs::path& file) {
-  keeler_examples::config_file c(file, {"star.mass", "star.radius", "belt.particles", "belt.a_min", "belt.a_max", "belt.i_max",
-                       "belt.forced", "run.t_end", "run.dt", "run.chunk", "run.r_max", "run.threads",
-                       "grid.planet_mass", "grid.planet_a", "grid.planet_e", "grid.seed"});
+  keeler_examples::config_file c(
+      file, {"star.mass", "star.radius", "belt.particles", "belt.a_min", "belt.a_max", "belt.i_max", "belt.forced",
+             "run.t_end", "run.dt", "run.chunk", "run.r_max", "run.threads", "grid.planet_mass", "grid.planet_a",
+             "grid.planet_e", "grid.seed"});
   settings s;
   const double inf = HUGE_VAL;
   s.m_star = c.number("star.mass", 0, 1e3, "must be > 0 (M_sun)", std::nullopt, true);
@@ -139,9 +140,9 @@ inline keeler::particle_batch<> belt(const settings& s, const model& m) {
     const double a = u(s.a_min, s.a_max), inc = u(0, s.i_max), Omega = u(0, two_pi), M = u(0, two_pi);
     const double e = s.forced ? keeler::forced_eccentricity(m.a_pl, m.e_pl, a) : 0.0;
     const double omega = Omega > 0 ? two_pi - Omega : 0.0;  // varpi = 0, the planet's
-    b.push_back(std::int64_t(k), keeler::state_from_elements(
-                                     keeler::orbital_elements<>::from_mean_anomaly(a, e, inc, Omega, omega, M),
-                                     gm_star(s)));
+    b.push_back(std::int64_t(k),
+                keeler::state_from_elements(keeler::orbital_elements<>::from_mean_anomaly(a, e, inc, Omega, omega, M),
+                                            gm_star(s)));
   }
   return b;
 }
@@ -155,8 +156,9 @@ inline void check_model(const settings& s, const model& m) {
                                 " au is inside the star (radius " + show(s.r_star) + " au)");
   const double period = 2 * std::numbers::pi * std::sqrt(std::pow(m.a_pl, 3) / (gm_star(s) + gm_planet(m)));
   if (s.dt > period / 10)
-    throw keeler::invalid_input(who + "run.dt = " + show(s.dt) + " yr must be at most a tenth of the planet's period (" +
-                                show(period) + " yr) for the Wisdom-Holman map");
+    throw keeler::invalid_input(who + "run.dt = " + show(s.dt) +
+                                " yr must be at most a tenth of the planet's period (" + show(period) +
+                                " yr) for the Wisdom-Holman map");
   if (m.a_pl * (1 + m.e_pl) >= s.a_min && m.a_pl * (1 - m.e_pl) <= s.a_max)
     throw keeler::invalid_input(who + "the planet's orbit (" + show(q) + " to " + show(m.a_pl * (1 + m.e_pl)) +
                                 " au) must not cross the belt (" + show(s.a_min) + " to " + show(s.a_max) + " au)");
@@ -165,8 +167,8 @@ inline void check_model(const settings& s, const model& m) {
 /// Everything a model's results depend on, as a line of result.csv.
 inline std::string fingerprint(const settings& s, const model& m) {
   std::string f = "fingerprint";
-  for (double v : {m.m_pl, m.a_pl, m.e_pl, double(m.seed), s.m_star, s.r_star, double(s.particles), s.a_min,
-                   s.a_max, s.i_max, double(s.forced), s.t_end, s.dt, s.chunk, s.r_max})
+  for (double v : {m.m_pl, m.a_pl, m.e_pl, double(m.seed), s.m_star, s.r_star, double(s.particles), s.a_min, s.a_max,
+                   s.i_max, double(s.forced), s.t_end, s.dt, s.chunk, s.r_max})
     f.push_back(','), f.append(num(v));
   return f;
 }
@@ -187,13 +189,14 @@ inline std::string run_model(const settings& s, const model& m, const fs::path& 
   check_model(s, m);
   keeler::make_writable_directory(dir, "survey: model directory");
   const double chunk = std::max(1.0, std::round(s.chunk / s.dt)) * s.dt;  // whole steps per chunk
-  const auto planet = keeler::state_from_elements(keeler::orbital_elements<>{m.a_pl, m.e_pl, 0, 0, 0, 0},
-                                                  gm_star(s) + gm_planet(m));
+  const auto planet =
+      keeler::state_from_elements(keeler::orbital_elements<>{m.a_pl, m.e_pl, 0, 0, 0, 0}, gm_star(s) + gm_planet(m));
   keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star(s), {{gm_planet(m), planet}}),
                            {.dt = s.dt, .threads = s.threads}, keeler::no_force{}, keeler::hill_or_distance(s.r_max));
   const auto run = keeler::run_checkpointed(
       wh, belt(s, m), 0.0, s.t_end,
-      {.dir = dir / "checkpoint", .chunk = chunk,
+      {.dir = dir / "checkpoint",
+       .chunk = chunk,
        .fingerprint = {m.m_pl, m.a_pl, m.e_pl, double(m.seed), s.a_min, s.a_max, s.i_max, double(s.forced)}});
   const auto& p = run.particles;
   const auto rows = keeler::batch_rows(p);
@@ -212,10 +215,11 @@ inline std::string run_model(const settings& s, const model& m, const fs::path& 
   // The chaotic zone's width in units of mu^(2/7) a_pl (the paper's eq. mine).
   const double coefficient = (a_q05 - m.a_pl) / (std::pow(mu, 2.0 / 7.0) * m.a_pl);
   std::string row = row_start(m) + "ok," + std::to_string(p.size()) + "," + std::to_string(hill) + "," +
-                          std::to_string(far) + "," + num(double(p.size()) / double(s.particles)) + "," + num(a_min) +
-                          "," + num(a_q05) + "," + num(coefficient) + ",";
-  keeler::replace_file((dir / "result.csv").string(), "survey: model result",
-                       [&](std::ostream& f) { f << summary_header() << "\n" << row << "\n" << fingerprint(s, m) << "\n"; });
+                    std::to_string(far) + "," + num(double(p.size()) / double(s.particles)) + "," + num(a_min) + "," +
+                    num(a_q05) + "," + num(coefficient) + ",";
+  keeler::replace_file((dir / "result.csv").string(), "survey: model result", [&](std::ostream& f) {
+    f << summary_header() << "\n" << row << "\n" << fingerprint(s, m) << "\n";
+  });
   return row;
 }
 

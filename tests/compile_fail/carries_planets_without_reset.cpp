@@ -13,7 +13,9 @@ struct my_integrator {
   static constexpr keeler::integrator_kind kind{100};
   static constexpr bool carries_planets = true;
   template <class Observer = keeler::no_observer>
-  int integrate(keeler::particle_batch<>&, double, double, Observer&& = {}) { return 0; }
+  int integrate(keeler::particle_batch<>&, double, double, Observer&& = {}) {
+    return 0;
+  }
   const std::vector<keeler::removal_record<>>& removals() const { return r; }
   const system_type& system() const { return s; }
   std::vector<double> fingerprint() const { return {100.0}; }

@@ -2,8 +2,7 @@
 #include <keeler/keeler.hpp>
 struct far_away {
 #ifdef KEELER_CORRECT
-  void flag(const keeler::body_field<>&, const keeler::particle_view<>&, keeler::removal_cause*,
-            std::int32_t*) const {}
+  void flag(const keeler::body_field<>&, const keeler::particle_view<>&, keeler::removal_cause*, std::int32_t*) const {}
 #else
   double r_max = 1e4;
 #endif

@@ -18,8 +18,7 @@ long double kepler_residual(T E, T e, T M) {
   return (El - el * std::sin(El)) - static_cast<long double>(M);
 }
 
-TEMPLATE_TEST_CASE("Kepler's equation is solved to round-off for 0 <= e <= 0.9999",
-                   "[anomaly]", double, long double) {
+TEMPLATE_TEST_CASE("Kepler's equation is solved to round-off for 0 <= e <= 0.9999", "[anomaly]", double, long double) {
   using T = TestType;
   std::mt19937_64 rng(1);
   keeler_test::uniform_real ue(0.0, 0.9999), um(-20.0, 20.0);
@@ -27,7 +26,7 @@ TEMPLATE_TEST_CASE("Kepler's equation is solved to round-off for 0 <= e <= 0.999
   for (int k = 0; k < 20000; ++k) {
     const T e = k == 0 ? T(0.9999) : T(ue(rng)), M = T(um(rng));
     const T E = keeler::eccentric_from_mean(M, e);
-    CHECK(std::abs(E - M) <= e * (1 + 8 * eps<T>) + 8 * eps<T> * std::abs(M));
+    CHECK(std::abs(E - M) <= e * (1 + 8 * eps<T>)+8 * eps<T> * std::abs(M));
     // Residual against |E| + |e sin E| (the size of the terms summed).
     const long double scale = std::abs((long double)E) + 1;
     const double r = double(std::abs(kepler_residual(E, e, M)) / scale / eps<T>);
@@ -51,8 +50,7 @@ TEST_CASE("near-parabolic periapsis keeps relative accuracy in E", "[anomaly]") 
   }
 }
 
-TEMPLATE_TEST_CASE("true <-> eccentric <-> mean anomaly round trips", "[anomaly]", double,
-                   long double) {
+TEMPLATE_TEST_CASE("true <-> eccentric <-> mean anomaly round trips", "[anomaly]", double, long double) {
   using T = TestType;
   std::mt19937_64 rng(2);
   keeler_test::uniform_real ue(0.0, 0.99), uf(-3.14, 3.14);
@@ -76,8 +74,7 @@ TEST_CASE("a circular orbit has M = E = f", "[anomaly]") {
   }
 }
 
-TEMPLATE_TEST_CASE("hyperbolic Kepler equation for 1 < e <= 100 and large M", "[anomaly]", double,
-                   long double) {
+TEMPLATE_TEST_CASE("hyperbolic Kepler equation for 1 < e <= 100 and large M", "[anomaly]", double, long double) {
   using T = TestType;
   std::mt19937_64 rng(3);
   keeler_test::uniform_real ule(-9.0, 2.0), ulm(-6.0, 5.0);
@@ -91,9 +88,13 @@ TEMPLATE_TEST_CASE("hyperbolic Kepler equation for 1 < e <= 100 and large M", "[
     const long double Hl = H, el = e;
     const long double shx = std::abs(Hl) < 0.5L ? [&] {
       long double t = Hl * Hl * Hl / 6, s = t;
-      for (int j = 2; j < 14; ++j) { t *= Hl * Hl / ((2.0L * j) * (2 * j + 1)); s += t; }
+      for (int j = 2; j < 14; ++j) {
+        t *= Hl * Hl / ((2.0L * j) * (2 * j + 1));
+        s += t;
+      }
       return s;
-    }() : std::sinh(Hl) - Hl;
+    }()
+                                                : std::sinh(Hl) - Hl;
     const long double res = (el - 1) * Hl + el * shx - M;
     const double r = double(std::abs(res) / (std::abs((long double)M) + el * std::abs(shx)));
     worst = std::max(worst, r / double(eps<T>));
@@ -130,8 +131,7 @@ TEST_CASE("anomaly functions reject eccentricities outside their conic", "[anoma
                     "eccentric_from_mean: e = -0.10000000000000001 must satisfy 0 <= e < 1 (an ellipse)");
   CHECK_THROWS_AS(keeler::eccentric_from_mean(1.0, 1.0), keeler::invalid_input);
   CHECK_THROWS_AS(keeler::hyperbolic_from_mean(1.0, 0.5), keeler::invalid_input);
-  CHECK_THROWS_AS(keeler::eccentric_from_mean(std::numeric_limits<double>::infinity(), 0.5),
-                  keeler::invalid_input);
+  CHECK_THROWS_AS(keeler::eccentric_from_mean(std::numeric_limits<double>::infinity(), 0.5), keeler::invalid_input);
   CHECK_THROWS_WITH(keeler::hyperbolic_from_true(2.5, 1.5),  // acos(-1/1.5) = 2.30
                     Catch::Contains("inside the asymptotes"));
 }

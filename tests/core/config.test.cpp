@@ -29,9 +29,8 @@ TEST_CASE("the inline namespace is named after the version", "[config]") {
 #define KEELER_STR2(x) #x
 #define KEELER_STR(x) KEELER_STR2(x)
   const std::string name = KEELER_STR(KEELER_ABI_NAMESPACE);
-  const std::string expected = KEELER_PROJECT_VERSION_MAJOR == 0
-                                   ? "v0_" + std::to_string(KEELER_PROJECT_VERSION_MINOR)
-                                   : "v" + std::to_string(KEELER_PROJECT_VERSION_MAJOR);
+  const std::string expected = KEELER_PROJECT_VERSION_MAJOR == 0 ? "v0_" + std::to_string(KEELER_PROJECT_VERSION_MINOR)
+                                                                 : "v" + std::to_string(KEELER_PROJECT_VERSION_MAJOR);
   CHECK(name == expected);
 #undef KEELER_STR
 #undef KEELER_STR2

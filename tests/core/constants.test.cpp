@@ -20,7 +20,7 @@ TEST_CASE("G in au^3 Msun^-1 yr^-2 follows from GM_sun, the au and the Julian ye
 
 TEST_CASE("speed of light, Jupiter's mass and luminosity in keeler units", "[constants]") {
   CHECK(c == Approx(299792458.0 * 31557600.0 / 1.495978707e11).epsilon(1e-9));  // c in au per Julian yr
-  CHECK(std::abs(1.0 / jupiter_mass - 1047.5655) < 1e-3);  // IAU 2015 B3
+  CHECK(std::abs(1.0 / jupiter_mass - 1047.5655) < 1e-3);                       // IAU 2015 B3
   CHECK(year_in_s == 31557600.0);
   CHECK(day * 365.25 == 1.0);
   // L_sun converted back to W through kg, m and s.

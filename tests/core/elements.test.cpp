@@ -44,8 +44,7 @@ orbital_elements<T> random_orbit(std::mt19937_64& rng, bool hyperbolic) {
 }
 }  // namespace
 
-TEMPLATE_TEST_CASE("state -> elements -> state round trip over 10^5 random orbits",
-                   "[elements]", double, long double) {
+TEMPLATE_TEST_CASE("state -> elements -> state round trip over 10^5 random orbits", "[elements]", double, long double) {
   using T = TestType;
   const int n = std::is_same_v<T, double> ? 100000 : 20000;
   std::mt19937_64 rng(11);
@@ -68,8 +67,8 @@ TEMPLATE_TEST_CASE("state -> elements -> state round trip over 10^5 random orbit
     (hyp ? worst_hyp_r : worst_r) = std::max(hyp ? worst_hyp_r : worst_r, er);
     (hyp ? worst_hyp_v : worst_v) = std::max(hyp ? worst_hyp_v : worst_v, ev);
   }
-  INFO("state round trip, worst error / (eps * cond): ellipse r " << worst_r << " v " << worst_v
-       << ", hyperbola r " << worst_hyp_r << " v " << worst_hyp_v
+  INFO("state round trip, worst error / (eps * cond): ellipse r "
+       << worst_r << " v " << worst_v << ", hyperbola r " << worst_hyp_r << " v " << worst_hyp_v
        << "; unscaled worst |dr|/r = " << worst_raw << " eps");
   // The rebuilt state goes through p, e and u = omega + f, each recovered to a
   // few ulp, so once the conditioning is divided out the error is a few eps.
@@ -104,19 +103,17 @@ TEST_CASE("elements -> state -> elements recovers the elements", "[elements]") {
     // direction by 1/e: those angles are compared after multiplying by them.
     const double sin_inc = std::sin(el.inc), e_or_1 = std::min(1.0, el.e);
     if (!equatorial) d = std::max(d, angle_diff(b.Omega, el.Omega) * sin_inc);
-    if (el.inc == 0 && !circular)
-      d = std::max(d, angle_diff(b.Omega + b.omega, el.Omega + el.omega) * e_or_1);
+    if (el.inc == 0 && !circular) d = std::max(d, angle_diff(b.Omega + b.omega, el.Omega + el.omega) * e_or_1);
     // The phase inherits the (1 + e)/(1 + e cos f) of the state round trip.
     const double cond_f = (1 + el.e) / (1 + el.e * std::cos(el.f));
     if (!equatorial && !circular) d = std::max(d, angle_diff(b.omega, el.omega) * e_or_1 * sin_inc);
-    if (el.inc == 0)
-      d = std::max(d, angle_diff(b.Omega + b.omega + b.f, el.Omega + el.omega + el.f) / cond_f);
+    if (el.inc == 0) d = std::max(d, angle_diff(b.Omega + b.omega + b.f, el.Omega + el.omega + el.f) / cond_f);
     if (!equatorial) d = std::max(d, angle_diff(b.omega + b.f, el.omega + el.f) / cond_f);
     if (!circular && !equatorial) d = std::max(d, angle_diff(b.f, el.f) * e_or_1 / cond_f);
     worst_angle = std::max(worst_angle, d / eps<double>);
   }
-  INFO("elements round trip, worst error in eps: a/cond " << worst_a << ", e " << worst_e
-       << ", inc " << worst_inc << ", angles " << worst_angle);
+  INFO("elements round trip, worst error in eps: a/cond " << worst_a << ", e " << worst_e << ", inc " << worst_inc
+                                                          << ", angles " << worst_angle);
   CHECK(worst_a < 64);
   CHECK(worst_e < 64);
   CHECK(worst_inc < 64);
@@ -182,13 +179,11 @@ TEST_CASE("mean anomaly in and out", "[elements]") {
 TEST_CASE("invalid elements and states throw naming the value", "[elements]") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   orbital_elements<> ok{1.0, 0.1, 0.1, 0.1, 0.1, 0.1};
-  CHECK_THROWS_WITH(keeler::state_from_elements(ok, -1.0),
-                    "state_from_elements: GM = -1 must be > 0");
+  CHECK_THROWS_WITH(keeler::state_from_elements(ok, -1.0), "state_from_elements: GM = -1 must be > 0");
   CHECK_THROWS_WITH(keeler::state_from_elements(ok, 0.0), Catch::Contains("GM = 0"));
   auto bad = ok;
   bad.e = -0.5;
-  CHECK_THROWS_WITH(keeler::state_from_elements(bad, 1.0),
-                    "state_from_elements: e = -0.5 must be >= 0");
+  CHECK_THROWS_WITH(keeler::state_from_elements(bad, 1.0), "state_from_elements: e = -0.5 must be >= 0");
   bad = ok;
   bad.a = -2.0;
   CHECK_THROWS_WITH(keeler::state_from_elements(bad, 1.0),

@@ -20,9 +20,8 @@ TEST_CASE("require names the place, the value and the rule", "[error]") {
     CHECK(std::string(e.what()) == "f: beta = -0.25 must be >= 0");
   }
   CHECK_NOTHROW(keeler::detail::require(true, "f", "beta", 1.0, "must be >= 0"));
-  CHECK_THROWS_WITH(
-      keeler::detail::require_finite("g", "dt", std::numeric_limits<double>::quiet_NaN()),
-      "g: dt = nan must be finite");
+  CHECK_THROWS_WITH(keeler::detail::require_finite("g", "dt", std::numeric_limits<double>::quiet_NaN()),
+                    "g: dt = nan must be finite");
 }
 
 TEST_CASE("format_value keeps enough digits to reproduce a double", "[error]") {

@@ -26,20 +26,17 @@ namespace {
 constexpr double pi = std::numbers::pi;
 constexpr double gm_star = 39.476926421 * 2.3;  // the ANCHORS star, 2.3 Msun
 
-double energy(const cartesian_state<>& s, double gm) {
-  return 0.5 * s.v.squaredNorm() - gm / s.r.norm();
-}
+double energy(const cartesian_state<>& s, double gm) { return 0.5 * s.v.squaredNorm() - gm / s.r.norm(); }
 
 // The analytic reference for the exact double start state s0: its elements
 // in long double, the mean anomaly advanced by n dt, back to a state. Working
 // in long double keeps the reference's own round-off 11 bits below ours.
 cartesian_state<> analytic(const cartesian_state<>& s0, double dt, double gm) {
   using L = long double;
-  const auto el = keeler::elements_from_state(keeler::vec3<L>(s0.r.cast<L>()),
-                                              keeler::vec3<L>(s0.v.cast<L>()), L(gm));
+  const auto el = keeler::elements_from_state(keeler::vec3<L>(s0.r.cast<L>()), keeler::vec3<L>(s0.v.cast<L>()), L(gm));
   const L n = std::sqrt(L(gm) / std::pow(std::abs(el.a), L(3)));
-  auto moved = orbital_elements<L>::from_mean_anomaly(el.a, el.e, el.inc, el.Omega, el.omega,
-                                                      el.mean_anomaly() + n * L(dt));
+  auto moved =
+      orbital_elements<L>::from_mean_anomaly(el.a, el.e, el.inc, el.Omega, el.omega, el.mean_anomaly() + n * L(dt));
   const auto sl = keeler::state_from_elements(moved, L(gm));
   return {sl.r.cast<double>(), sl.v.cast<double>()};
 }
@@ -90,8 +87,7 @@ TEST_CASE("polynomial sincos against the C library", "[kepler_drift][sincos]") {
     masks_differ += std::bit_cast<std::uint64_t>(sc.s) != std::bit_cast<std::uint64_t>(sp.s) ||
                     std::bit_cast<std::uint64_t>(sc.c) != std::bit_cast<std::uint64_t>(sp.c);
     const long double xl = x;
-    worst_abs = std::max({worst_abs, double(std::abs(sc.s - std::sin(xl))),
-                          double(std::abs(sc.c - std::cos(xl)))});
+    worst_abs = std::max({worst_abs, double(std::abs(sc.s - std::sin(xl))), double(std::abs(sc.c - std::cos(xl)))});
     const double t = narrow(rng);
     const auto st = keeler::detail::polynomial_sincos(t);
     worst_rel = std::max({worst_rel, double(std::abs((st.s - std::sin((long double)t)) / std::sin((long double)t))),
@@ -136,8 +132,12 @@ TEST_CASE("drift matches analytic mean-anomaly propagation for ellipses", "[kepl
   double worst = 0;
   for (int k = 0; k < 20000; ++k) {
     const double e = k % 10 == 0 ? 0.9999 : 0.999 * u01(rng);
-    const orbital_elements<> el{std::pow(10.0, -1 + 4 * u01(rng)), e, pi * u01(rng),
-                                2 * pi * u01(rng), 2 * pi * u01(rng), pi * (2 * u01(rng) - 1)};
+    const orbital_elements<> el{std::pow(10.0, -1 + 4 * u01(rng)),
+                                e,
+                                pi * u01(rng),
+                                2 * pi * u01(rng),
+                                2 * pi * u01(rng),
+                                pi * (2 * u01(rng) - 1)};
     const double period = 2 * pi * std::sqrt(std::pow(el.a, 3) / gm_star);
     const double dt = period * (u01(rng) - 0.5) * (k % 3 == 0 ? 20.0 : 0.1);
     auto s = keeler::state_from_elements(el, gm_star);
@@ -179,8 +179,9 @@ TEST_CASE("drift matches analytic propagation for hyperbolas", "[kepler_drift]")
   for (int k = 0; k < 5000; ++k) {
     const double e = 1 + std::pow(10.0, -4 + 6 * u01(rng));  // 1.0001 .. 101
     const double f_inf = std::acos(-1 / e);
-    const orbital_elements<> el{-std::pow(10.0, -1 + 4 * u01(rng)), e, pi * u01(rng),
-                                2 * pi * u01(rng), 2 * pi * u01(rng), 0.9 * f_inf * (2 * u01(rng) - 1)};
+    const orbital_elements<> el{
+        -std::pow(10.0, -1 + 4 * u01(rng)), e, pi * u01(rng), 2 * pi * u01(rng), 2 * pi * u01(rng),
+        0.9 * f_inf * (2 * u01(rng) - 1)};
     const double n = std::sqrt(gm_star / std::pow(-el.a, 3));
     const double dt = (u01(rng) - 0.5) * 20 / n;
     auto s = keeler::state_from_elements(el, gm_star);
@@ -202,8 +203,7 @@ TEST_CASE("drift(dt) then drift(-dt) returns to the start", "[kepler_drift]") {
     const double e = hyp ? 1 + 10 * u01(rng) : 0.99 * u01(rng);
     const double a = (hyp ? -1 : 1) * std::pow(10.0, 4 * u01(rng));
     const double fmax = hyp ? 0.9 * std::acos(-1 / e) : pi;
-    const orbital_elements<> el{a, e, pi * u01(rng), 2 * pi * u01(rng), 2 * pi * u01(rng),
-                                fmax * (2 * u01(rng) - 1)};
+    const orbital_elements<> el{a, e, pi * u01(rng), 2 * pi * u01(rng), 2 * pi * u01(rng), fmax * (2 * u01(rng) - 1)};
     const double t_unit = std::sqrt(std::pow(std::abs(a), 3) / gm_star);
     const double dt = t_unit * 3 * (u01(rng) - 0.5);
     const auto s0 = keeler::state_from_elements(el, gm_star);
@@ -237,8 +237,7 @@ TEST_CASE("energy and angular momentum are conserved to ~1e-14", "[kepler_drift]
     const double e = hyp ? 1 + 10 * u01(rng) : (moderate ? 0.5 : 0.95) * u01(rng);
     const double a = (hyp ? -1 : 1) * 100 * (1 + u01(rng));
     const double fmax = hyp ? 0.9 * std::acos(-1 / e) : pi;
-    const orbital_elements<> el{a, e, pi * u01(rng), 2 * pi * u01(rng), 2 * pi * u01(rng),
-                                fmax * (2 * u01(rng) - 1)};
+    const orbital_elements<> el{a, e, pi * u01(rng), 2 * pi * u01(rng), 2 * pi * u01(rng), fmax * (2 * u01(rng) - 1)};
     auto s = keeler::state_from_elements(el, gm_star);
     const double e0 = energy(s, gm_star), r0 = s.r.norm();
     const vec3<> h0 = s.r.cross(s.v);
@@ -252,8 +251,9 @@ TEST_CASE("energy and angular momentum are conserved to ~1e-14", "[kepler_drift]
       worst_h = std::max(worst_h, dh);
     }
   }
-  INFO("drift, e <= 0.5: worst relative energy change " << worst_e << ", angular momentum "
-       << worst_h << "; all orbits: |dE| / (eps GM/r_min r_max/r_min) = " << worst_scaled);
+  INFO("drift, e <= 0.5: worst relative energy change "
+       << worst_e << ", angular momentum " << worst_h
+       << "; all orbits: |dE| / (eps GM/r_min r_max/r_min) = " << worst_scaled);
   CHECK(worst_e < 1e-14);
   CHECK(worst_h < 1e-14);
   // (seen: up to ~110.)
@@ -292,16 +292,19 @@ TEST_CASE("the drift's round-off does not drift the energy", "[kepler_drift][bat
   std::size_t samples = 0;
   for (int k = 0; k < 100; ++k) {
     std::vector<long double> e0(b.size());
-    for (std::size_t i = 0; i < b.size(); ++i) e0[i] = energy_l(gs, b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]);
+    for (std::size_t i = 0; i < b.size(); ++i)
+      e0[i] = energy_l(gs, b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]);
     REQUIRE(keeler::kepler_drift(b, dt, gs).failed.empty());
     for (std::size_t i = 0; i < b.size(); ++i) {
-      const long double de = (energy_l(gs, b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]) - e0[i]) / std::abs(e0[i]);
+      const long double de =
+          (energy_l(gs, b.x()[i], b.y()[i], b.z()[i], b.vx()[i], b.vy()[i], b.vz()[i]) - e0[i]) / std::abs(e0[i]);
       bsum += de, bsum2 += de * de, ++samples;
     }
   }
   const double bmean = double(bsum / samples), brms = double(std::sqrt(bsum2 / samples));
   INFO("energy change per drift step: scalar mean " << mean << ", rms " << rms << " (" << steps
-       << " steps); batch mean " << bmean << ", rms " << brms << " (" << samples << " steps)");
+                                                    << " steps); batch mean " << bmean << ", rms " << brms << " ("
+                                                    << samples << " steps)");
   CHECK(std::abs(mean) < 6e-18);
   CHECK(std::abs(bmean) < 6e-18);
   CHECK(rms < 1.5 * eps<double>);
@@ -405,8 +408,8 @@ TEST_CASE("batched drift equals the scalar drift bitwise", "[kepler_drift][batch
     worst = std::max({worst, dr / eps<double>, dv / eps<double>});
     bitwise += dr == 0 && dv == 0;
   }
-  INFO("batch vs scalar: worst difference " << worst << " eps of |r|, |v|; bitwise equal "
-       << bitwise << " of " << batch.size() << "; universal " << universal);
+  INFO("batch vs scalar: worst difference " << worst << " eps of |r|, |v|; bitwise equal " << bitwise << " of "
+                                            << batch.size() << "; universal " << universal);
   CHECK(worst <= 4);
 }
 
@@ -478,8 +481,8 @@ TEST_CASE("the drift's 1/r^3 is that of the position it ends at on every path", 
   for (const double dt : {41.07, 41.07 * 8}) {
     auto with = start, without = start;
     std::vector<double> q(with.size(), std::numeric_limits<double>::quiet_NaN());
-    const auto rep = keeler::detail::kepler_drift_range(with, 0, with.size(), dt,
-                                                        [](std::size_t) { return gm_star; }, q.data());
+    const auto rep = keeler::detail::kepler_drift_range(
+        with, 0, with.size(), dt, [](std::size_t) { return gm_star; }, q.data());
     const auto rep0 = keeler::kepler_drift(without, dt, gm_star);
     REQUIRE(rep.failed == rep0.failed);
     REQUIRE(rep.failed.size() == 1);
@@ -552,28 +555,61 @@ TEST_CASE("the hardest conics of the sweep: hyperbolas entering from far out", "
     double gm, dt;
   };
   const hard cases[] = {
-      {"804", {0x1.573a1ce415bbdp+12, 0x1.68d28c7eb9ba1p+8, -0x1.11e7d4871e7e6p+14},
-       {0x1.026cd24739812p-5, 0x1.85d95fb2c6bafp-7, -0x1.c6e718bc0f09dp-5}, 0x1.77fc5f49bbb3fp-6, -0x1.00ae72f75c338p+46},
-      {"1803", {-0x1.a529d51ed45cep+10, -0x1.b81c36cfb7952p+11, -0x1.59048af7f6606p+11},
-       {-0x1.70e8ef314878ep-7, 0x1.4250ffb65c569p-6, 0x1.1885bded3e80cp-4}, 0x1.55394c4976f37p-9, 0x1.575bc7eff1e5p+43},
-      {"2447", {0x1.92a1eade4e6c9p+3, -0x1.471c28ccbcc51p+3, -0x1.1cca6c72bcd3bp+3},
-       {0x1.4871970b73c86p+1, -0x1.951f0fbe6cacap+1, -0x1.fa350f094664cp+1}, 0x1.991bc5cb5c6e2p+0, 0x1.113f127c56d7bp+27},
-      {"2846", {0x1.5488061eb1cc3p+14, 0x1.1c469c5b80067p+16, 0x1.ba327db302a32p+14},
-       {0x1.7a3a0f6e65fcbp-9, 0x1.99ae36d12866p-9, -0x1.dd08304795bdbp-10}, 0x1.829432edf5843p-13, 0x1.071515ffe0196p+52},
-      {"3148", {-0x1.d066bd561e2a3p-8, 0x1.08d89390735ebp-9, 0x1.9eb6b6e9908d7p-8},
-       {0x1.05199f336db63p+8, -0x1.dcc1b8cca535ap+6, -0x1.f9932a0beeb34p+7}, 0x1.2e47a7542cf5cp-5, 0x1.9262627a031fdp+10},
-      {"18215", {0x1.111c3cc34a3e3p+1, -0x1.b99a6ca23c358p-1, 0x1.13bcd51de04f8p+1},
-       {-0x1.eb01bf953e95fp+6, 0x1.21281e75034cap+7, -0x1.6d9fc3b19779bp+7}, 0x1.69b6983757614p+5, 0x1.5e03218f4a891p+20},
-      {"10507564 (energy)", {0x1.99ca2216a5288p+0, -0x1.3db36a9633f9ap-2, 0x1.418e424939b69p+1},
-       {0x1.9a63a908566a6p-3, 0x1.55850bce90abep-3, 0x1.71993a4aadeccp-2}, 0x1.c7a521bc9a98dp-3, -0x1.cdc6d11e01ea7p+2},
-      {"49305882 (angular momentum)", {0x1.025f4274a8b54p-6, -0x1.c9442ea886448p-6, 0x1.07c78a3b6eca8p-6},
-       {-0x1.49dbd1c0090fdp+1, 0x1.287affea8fa86p+0, -0x1.240de3c12a964p-1}, 0x1.8415d8e7606b9p-4, 0x1.4edd0a8c58d13p-6},
-      {"44884987 (round trip, flyby of q = 0.017 au from 299 au)", {-0x1.0742fcfb331bap+4, 0x1.f63da7ddd1efcp+7, -0x1.42a051fbbc91ap+7},
-       {-0x1.442e4d8a347c8p-6, 0x1.34a70fbb8a833p-2, -0x1.8c8fd40737ea8p-3}, 0x1.4e3644d307f73p-9, -0x1.9112b40199f38p+10},
-      {"62545838 (round trip, 10^8 sweep after the flyby factor)", {-0x1.699a53dc3dfccp-8, -0x1.39f31c64ed9eap-7, 0x1.e617d0e10240cp-6},
-       {-0x1.04dcb35deaf08p+2, -0x1.26289cb9bf24ep+1, 0x1.bd32e4961db8ap+0}, 0x1.00e453752c00bp+7, 0x1.2f4ee68680f21p-11},
-      {"63261806 (batch)", {0x1.dd250c3c83cfap-11, 0x1.5727ac7915cb6p-11, 0x1.00e168c97cc53p-7},
-       {-0x1.59b614ffbe86dp+4, 0x1.38696e7827b65p+5, -0x1.a50230a9a5e2dp-1}, 0x1.f8e4ee420bfbbp+3, -0x1.b7808cf4e3537p-27},
+      {"804",
+       {0x1.573a1ce415bbdp+12, 0x1.68d28c7eb9ba1p+8, -0x1.11e7d4871e7e6p+14},
+       {0x1.026cd24739812p-5, 0x1.85d95fb2c6bafp-7, -0x1.c6e718bc0f09dp-5},
+       0x1.77fc5f49bbb3fp-6,
+       -0x1.00ae72f75c338p+46},
+      {"1803",
+       {-0x1.a529d51ed45cep+10, -0x1.b81c36cfb7952p+11, -0x1.59048af7f6606p+11},
+       {-0x1.70e8ef314878ep-7, 0x1.4250ffb65c569p-6, 0x1.1885bded3e80cp-4},
+       0x1.55394c4976f37p-9,
+       0x1.575bc7eff1e5p+43},
+      {"2447",
+       {0x1.92a1eade4e6c9p+3, -0x1.471c28ccbcc51p+3, -0x1.1cca6c72bcd3bp+3},
+       {0x1.4871970b73c86p+1, -0x1.951f0fbe6cacap+1, -0x1.fa350f094664cp+1},
+       0x1.991bc5cb5c6e2p+0,
+       0x1.113f127c56d7bp+27},
+      {"2846",
+       {0x1.5488061eb1cc3p+14, 0x1.1c469c5b80067p+16, 0x1.ba327db302a32p+14},
+       {0x1.7a3a0f6e65fcbp-9, 0x1.99ae36d12866p-9, -0x1.dd08304795bdbp-10},
+       0x1.829432edf5843p-13,
+       0x1.071515ffe0196p+52},
+      {"3148",
+       {-0x1.d066bd561e2a3p-8, 0x1.08d89390735ebp-9, 0x1.9eb6b6e9908d7p-8},
+       {0x1.05199f336db63p+8, -0x1.dcc1b8cca535ap+6, -0x1.f9932a0beeb34p+7},
+       0x1.2e47a7542cf5cp-5,
+       0x1.9262627a031fdp+10},
+      {"18215",
+       {0x1.111c3cc34a3e3p+1, -0x1.b99a6ca23c358p-1, 0x1.13bcd51de04f8p+1},
+       {-0x1.eb01bf953e95fp+6, 0x1.21281e75034cap+7, -0x1.6d9fc3b19779bp+7},
+       0x1.69b6983757614p+5,
+       0x1.5e03218f4a891p+20},
+      {"10507564 (energy)",
+       {0x1.99ca2216a5288p+0, -0x1.3db36a9633f9ap-2, 0x1.418e424939b69p+1},
+       {0x1.9a63a908566a6p-3, 0x1.55850bce90abep-3, 0x1.71993a4aadeccp-2},
+       0x1.c7a521bc9a98dp-3,
+       -0x1.cdc6d11e01ea7p+2},
+      {"49305882 (angular momentum)",
+       {0x1.025f4274a8b54p-6, -0x1.c9442ea886448p-6, 0x1.07c78a3b6eca8p-6},
+       {-0x1.49dbd1c0090fdp+1, 0x1.287affea8fa86p+0, -0x1.240de3c12a964p-1},
+       0x1.8415d8e7606b9p-4,
+       0x1.4edd0a8c58d13p-6},
+      {"44884987 (round trip, flyby of q = 0.017 au from 299 au)",
+       {-0x1.0742fcfb331bap+4, 0x1.f63da7ddd1efcp+7, -0x1.42a051fbbc91ap+7},
+       {-0x1.442e4d8a347c8p-6, 0x1.34a70fbb8a833p-2, -0x1.8c8fd40737ea8p-3},
+       0x1.4e3644d307f73p-9,
+       -0x1.9112b40199f38p+10},
+      {"62545838 (round trip, 10^8 sweep after the flyby factor)",
+       {-0x1.699a53dc3dfccp-8, -0x1.39f31c64ed9eap-7, 0x1.e617d0e10240cp-6},
+       {-0x1.04dcb35deaf08p+2, -0x1.26289cb9bf24ep+1, 0x1.bd32e4961db8ap+0},
+       0x1.00e453752c00bp+7,
+       0x1.2f4ee68680f21p-11},
+      {"63261806 (batch)",
+       {0x1.dd250c3c83cfap-11, 0x1.5727ac7915cb6p-11, 0x1.00e168c97cc53p-7},
+       {-0x1.59b614ffbe86dp+4, 0x1.38696e7827b65p+5, -0x1.a50230a9a5e2dp-1},
+       0x1.f8e4ee420bfbbp+3,
+       -0x1.b7808cf4e3537p-27},
   };
   double worst_ref = 0;
   for (const auto& h : cases) {
@@ -600,7 +636,7 @@ TEST_CASE("the hardest conics of the sweep: hyperbolas entering from far out", "
     CHECK(err <= sw::bound);
   }
   INFO("hardest conics, return leg against the long-double reference: worst " << worst_ref
-       << " eps times its conditioning");
+                                                                              << " eps times its conditioning");
 }
 
 TEST_CASE("lane_floor is std::floor, bitwise, in every rounding mode", "[kepler_drift][lane_floor]") {
@@ -610,9 +646,28 @@ TEST_CASE("lane_floor is std::floor, bitwise, in every rounding mode", "[kepler_
   // range where doubles are all integers (>= 2^52), signed zeros and
   // non-finite values.
   std::mt19937_64 rng(23);
-  std::vector<double> x = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0x1p52, -0x1p52, 0x1p52 + 1, -(0x1p52 + 1),
-                           0x1p51 + 0.5, -(0x1p51 + 0.5), 0x1p53, -0x1p53, 1e300, -1e300, 5e-324, -5e-324,
-                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  std::vector<double> x = {0.0,
+                           -0.0,
+                           0.5,
+                           -0.5,
+                           1.5,
+                           -1.5,
+                           2.5,
+                           -2.5,
+                           0x1p52,
+                           -0x1p52,
+                           0x1p52 + 1,
+                           -(0x1p52 + 1),
+                           0x1p51 + 0.5,
+                           -(0x1p51 + 0.5),
+                           0x1p53,
+                           -0x1p53,
+                           1e300,
+                           -1e300,
+                           5e-324,
+                           -5e-324,
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()};
   for (int k = 0; k < 100000; ++k) {
     const double m = std::ldexp(double(rng() >> 11), int(rng() % 120) - 110);  // magnitudes 2^-110 .. 2^62
     x.push_back((k & 1) ? -m : m);

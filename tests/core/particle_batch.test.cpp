@@ -71,8 +71,7 @@ TEST_CASE("remove_if agrees with one-by-one erasure for every pattern of removal
 TEST_CASE("push_back rejects a non-finite state, naming the component", "[particle_batch]") {
   keeler::particle_batch<> b;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_WITH(b.push_back(1, {1, nan, 0}, {0, 0, 0}),
-                    "particle_batch::push_back: r.y = nan must be finite");
+  CHECK_THROWS_WITH(b.push_back(1, {1, nan, 0}, {0, 0, 0}), "particle_batch::push_back: r.y = nan must be finite");
   CHECK(b.empty());
 }
 
@@ -95,8 +94,9 @@ TEST_CASE("each particle's beta travels with it", "[particle_batch]") {
   keeler::particle_batch<> d;
   d.push_back(1, {1, 0, 0}, {0, 1, 0});
   CHECK_FALSE(d.any_beta());
-  CHECK_THROWS_WITH(d.push_back(2, {1, 0, 0}, {0, 1, 0}, -0.1),
-                    "particle_batch::push_back: beta = -0.10000000000000001 must be >= 0 (radiation pressure / gravity)");
+  CHECK_THROWS_WITH(
+      d.push_back(2, {1, 0, 0}, {0, 1, 0}, -0.1),
+      "particle_batch::push_back: beta = -0.10000000000000001 must be >= 0 (radiation pressure / gravity)");
   CHECK_THROWS_WITH(d.push_back(2, {1, 0, 0}, {0, 1, 0}, std::numeric_limits<double>::infinity()),
                     "particle_batch::push_back: beta = inf must be finite");
   CHECK(d.size() == 1);

@@ -45,11 +45,13 @@ TEST_CASE("annulus areas against a Monte-Carlo count", "[eccentric_grid]") {
   INFO("annulus areas vs Monte Carlo: worst deviation " << worst << " sigma");
   CHECK(worst < 4.5);  // 12 annuli: a 4.5-sigma excursion has probability ~1e-4
   // And the closed form: pi sqrt(1 - e^2) (a1^2 - a0^2).
-  CHECK(g.area(0) == Approx(std::numbers::pi * std::sqrt(1 - 0.11 * 0.11) * (110.0 * 110 - 100.0 * 100)).epsilon(1e-14));
+  CHECK(g.area(0) ==
+        Approx(std::numbers::pi * std::sqrt(1 - 0.11 * 0.11) * (110.0 * 110 - 100.0 * 100)).epsilon(1e-14));
 }
 
 TEST_CASE("invalid grids throw naming the value", "[eccentric_grid]") {
-  CHECK_THROWS_WITH(keeler::eccentric_grid<>(1.0, 0, 100, 220, 0.5), "eccentric_grid: e_grid = 1 must satisfy 0 <= e_grid < 1");
+  CHECK_THROWS_WITH(keeler::eccentric_grid<>(1.0, 0, 100, 220, 0.5),
+                    "eccentric_grid: e_grid = 1 must satisfy 0 <= e_grid < 1");
   CHECK_THROWS_WITH(keeler::eccentric_grid<>(0.1, 0, 100, 220, 0), "eccentric_grid: da = 0 must be > 0");
   CHECK_THROWS_WITH(keeler::eccentric_grid<>(0.1, 0, 100, 220.3, 0.5), Catch::Contains("whole number of steps"));
 }

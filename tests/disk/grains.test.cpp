@@ -50,7 +50,8 @@ TEST_CASE("a grain released from a circular orbit: e = beta/(1-beta), a = R/(1-e
 }
 
 TEST_CASE("invalid grain input throws naming the value", "[grains]") {
-  CHECK_THROWS_WITH(keeler::grain_beta(-1e-6, 1000.0, l_sun_si, 1.0), "grain_beta: s = -9.9999999999999995e-07 must be > 0 (m)");
+  CHECK_THROWS_WITH(keeler::grain_beta(-1e-6, 1000.0, l_sun_si, 1.0),
+                    "grain_beta: s = -9.9999999999999995e-07 must be > 0 (m)");
   CHECK_THROWS_WITH(keeler::grain_beta(1e-6, 0.0, l_sun_si, 1.0), "grain_beta: density = 0 must be > 0 (kg m^-3)");
   const keeler::cartesian_state<> s{{1, 0, 0}, {0, 1, 0}};
   CHECK_THROWS_WITH(keeler::grain_elements(s, -0.1, 1.0), Catch::Contains("beta = -0.10000000000000001"));

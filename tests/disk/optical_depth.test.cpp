@@ -8,7 +8,8 @@
 
 TEST_CASE("eq. linearcombo on synthetic profiles equals a hand computation", "[optical_depth]") {
   // Three bins; beta = 0, 0.00625, 0.0125, 0.025 (B = 2), q = 7/2.
-  std::vector<keeler::beta_profile<>> p{{0.0, {1, 4, 2}}, {0.00625, {2, 8, 1}}, {0.0125, {1, 5, 3}}, {0.025, {0, 2, 4}}};
+  std::vector<keeler::beta_profile<>> p{
+      {0.0, {1, 4, 2}}, {0.00625, {2, 8, 1}}, {0.0125, {1, 5, 3}}, {0.025, {0, 2, 4}}};
   const auto tau = keeler::optical_depth(p, 3.5);
   // By hand: ref = 0.00625, max 8. Terms:
   //  0.00625: (8/8) 1^0.5 [2, 8, 1]
@@ -26,7 +27,8 @@ TEST_CASE("the terms of eq. linearcombo are the hand computation's and sum to ta
   // The profiles above, out of order: each term is its profile times the
   // hand factor, in the order given; without a beta = 0 profile the
   // reference stands in for the small grains as one more term.
-  std::vector<keeler::beta_profile<>> p{{0.0125, {1, 5, 3}}, {0.0, {1, 4, 2}}, {0.025, {0, 2, 4}}, {0.00625, {2, 8, 1}}};
+  std::vector<keeler::beta_profile<>> p{
+      {0.0125, {1, 5, 3}}, {0.0, {1, 4, 2}}, {0.025, {0, 2, 4}}, {0.00625, {2, 8, 1}}};
   const auto terms = keeler::optical_depth_terms(p, 3.5);
   REQUIRE(terms.size() == 4);
   const double s2 = std::sqrt(2.0), f[] = {1.6 * s2, 2 * (1 + s2), 4, 1};
@@ -51,9 +53,11 @@ TEST_CASE("the small-grain tail for other grids and q", "[optical_depth]") {
   std::vector<keeler::beta_profile<>> r{{0.0, {1.0}}, {0.00625, {1.0}}, {0.0125, {0.0}}};
   r[2].density = {1.0};
   CHECK(keeler::optical_depth(r)[0] == Approx(1 + std::sqrt(2.0) + 1 + std::sqrt(2.0)).epsilon(1e-15));
-  CHECK_THROWS_WITH(keeler::optical_depth(std::vector<keeler::beta_profile<>>{{0.01, {1.0}}, {0.02, {1.0}}, {0.05, {1.0}}}),
-                    Catch::Contains("log-spaced"));
-  CHECK_THROWS_WITH(keeler::optical_depth(p, 3.0), "optical_depth: q = 3 must be > 3 (the small-grain sum diverges otherwise)");
+  CHECK_THROWS_WITH(
+      keeler::optical_depth(std::vector<keeler::beta_profile<>>{{0.01, {1.0}}, {0.02, {1.0}}, {0.05, {1.0}}}),
+      Catch::Contains("log-spaced"));
+  CHECK_THROWS_WITH(keeler::optical_depth(p, 3.0),
+                    "optical_depth: q = 3 must be > 3 (the small-grain sum diverges otherwise)");
 }
 
 TEST_CASE("half-maximum radius and sharpness of analytic profiles", "[optical_depth]") {
@@ -71,8 +75,8 @@ TEST_CASE("half-maximum radius and sharpness of analytic profiles", "[optical_de
   CHECK(ms.a_half == Approx(133.0).epsilon(1e-14));
   CHECK(ms.a_peak == Approx(133.25).epsilon(1e-14));
   const auto mr = keeler::measure_profile(g, ramp);
-  CHECK(mr.a_half == Approx(130.0).epsilon(1e-13));  // exact: the ramp is linear between centres
-  CHECK(mr.a_peak == Approx(140.25).epsilon(1e-14)); // first bin at 1
+  CHECK(mr.a_half == Approx(130.0).epsilon(1e-13));   // exact: the ramp is linear between centres
+  CHECK(mr.a_peak == Approx(140.25).epsilon(1e-14));  // first bin at 1
   CHECK(mr.delta == Approx((140.25 - 130.0) / 130.0).epsilon(1e-13));
 }
 

@@ -109,8 +109,8 @@ TEST_CASE("snapshot density converges to the wire profile", "[wire]") {
     dist.push_back(l1 / norm);
   }
   const double rate = std::log(dist.front() / dist.back()) / std::log(64.0);
-  INFO("snapshot vs wire, L1 distance for N = 1e3, 4e3, 1.6e4, 6.4e4: " << dist[0] << ", " << dist[1]
-       << ", " << dist[2] << ", " << dist[3] << "; convergence rate N^-" << rate);
+  INFO("snapshot vs wire, L1 distance for N = 1e3, 4e3, 1.6e4, 6.4e4: "
+       << dist[0] << ", " << dist[1] << ", " << dist[2] << ", " << dist[3] << "; convergence rate N^-" << rate);
   CHECK(rate == Approx(0.5).margin(0.12));
   CHECK(dist.back() < 0.05);
 }

@@ -109,9 +109,9 @@ TEST_CASE("Fomalhaut Steps 1-4 at small scale: the 1 M_J planet puts the edge at
     profiles.push_back({betas[k], fomalhaut::surface_density(s, grains)});
   }
   const auto edge = fomalhaut::measure_edge(m, s, keeler::optical_depth(profiles, s.q));
-  INFO("small-scale 1 M_J run: " << s1.survivors.size() << " of 2000 stable after 1e6 yr; a_half = "
-       << edge.tau.a_half << " au, peak at " << edge.tau.a_peak << " au, delta = " << edge.tau.delta
-       << ", coefficient " << edge.coefficient);
+  INFO("small-scale 1 M_J run: " << s1.survivors.size() << " of 2000 stable after 1e6 yr; a_half = " << edge.tau.a_half
+                                 << " au, peak at " << edge.tau.a_peak << " au, delta = " << edge.tau.delta
+                                 << ", coefficient " << edge.coefficient);
   CHECK(std::abs(edge.tau.a_half - 133.0) < 1.5);
   CHECK(edge.tau.delta < 0.06);
   CHECK(edge.tau.a_peak > 130);
@@ -140,8 +140,10 @@ TEST_CASE("Fomalhaut resonances lie where Kepler's third law puts them and gaps 
     if (std::abs(x - a43) > 0.2) a.push_back(x);
   for (const auto& r : fomalhaut::resonance_counts(m, s, a, 126.0, 149.0)) {
     INFO(r.p << ":" << r.q << " at " << r.a << ": " << r.count << " of " << r.expected);
-    if (r.p == 4 && r.q == 3) CHECK(r.count == 0);
-    else if (std::abs(r.a - a43) > 1.2) CHECK(r.count / r.expected == Approx(1.0).epsilon(0.05));
+    if (r.p == 4 && r.q == 3)
+      CHECK(r.count == 0);
+    else if (std::abs(r.a - a43) > 1.2)
+      CHECK(r.count / r.expected == Approx(1.0).epsilon(0.05));
   }
 }
 
@@ -177,7 +179,7 @@ TEST_CASE("Fomalhaut time-averaged semimajor axes: exact without a planet's pull
   std::sort(moved.begin(), moved.end());
   const double median = moved[moved.size() / 2];
   INFO("1 M_J: median |<a> - a(t_age)| of " << moved.size() << " survivors: " << median << " au, largest "
-       << moved.back());
+                                            << moved.back());
   CHECK(median < 0.5);
   CHECK(median > 1e-3);  // the planet's pull is there
 }
@@ -215,7 +217,8 @@ TEST_CASE("Fomalhaut Step 2's record for Fig. 6 observes without changing the ru
   for (std::size_t i = 0; i < rec.snapshot.size(); ++i) CHECK(fomalhaut::beta_index(rec.snapshot.id(i)) == 5);
 }
 
-TEST_CASE("Fomalhaut sec. 3.3.2: t_col legs chain into Step 2 and PR drag moves the grains as averaged", "[fomalhaut]") {
+TEST_CASE("Fomalhaut sec. 3.3.2: t_col legs chain into Step 2 and PR drag moves the grains as averaged",
+          "[fomalhaut]") {
   // 400 parents at t = 0 (the experiment's machinery does not need them
   // settled) with a from 134 au, outside the chaotic zone, t_col = 10^5 yr
   // and 3 t_col.
@@ -238,7 +241,8 @@ TEST_CASE("Fomalhaut sec. 3.3.2: t_col legs chain into Step 2 and PR drag moves 
   // the report says (docs/fomalhaut.md).
   auto light = m;
   light.m_pl_mj *= 1e-9;
-  const auto q = fomalhaut::tcol_experiment(s, parents, fomalhaut::planets_start(light, s), {0.2, 0.4}, {3e4, 1e5, 3e5}, fresh_dir("tcol_light"));
+  const auto q = fomalhaut::tcol_experiment(s, parents, fomalhaut::planets_start(light, s), {0.2, 0.4}, {3e4, 1e5, 3e5},
+                                            fresh_dir("tcol_light"));
   for (std::size_t b = 0; b < 2; ++b) {
     const double shift = q.mean_a[b][2] - q.mean_a[b][1], predicted = q.pr_predicted_mean_a[b] - q.mean_a[b][1];
     INFO("beta = " << q.betas[b] << ": mean a moved " << shift << " au, PR predicts " << predicted);
@@ -269,7 +273,8 @@ TEST_CASE("Fomalhaut sec. 3.3.2: the gradual release agrees with the single rele
   auto bands = [&](const std::vector<double>& f) {
     std::vector<double> band(12, 0.0);
     double total = 0;
-    for (std::size_t i = 0; i < g.size(); ++i) band[std::min<std::size_t>(11, std::size_t((g.centre(i) - 100) / 10))] += f[i], total += f[i];
+    for (std::size_t i = 0; i < g.size(); ++i)
+      band[std::min<std::size_t>(11, std::size_t((g.centre(i) - 100) / 10))] += f[i], total += f[i];
     for (double& x : band) x /= total;
     return band;
   };
@@ -308,10 +313,11 @@ fomalhaut::calibration_trial synthetic_edge(double a_pl, double root, double r) 
 TEST_CASE("Fomalhaut calibration finds the root of a smooth edge to its tolerance", "[fomalhaut][calibration]") {
   for (double root : {94.3, 108.6, 120.2}) {
     for (double guess : {root - 3.7, root + 0.4, root + 5.2}) {
-      const auto r = fomalhaut::calibrate_a_pl([&](double a) { return synthetic_edge(a, root, 0.0); }, 133.0, guess, 1.0, 0.05);
+      const auto r =
+          fomalhaut::calibrate_a_pl([&](double a) { return synthetic_edge(a, root, 0.0); }, 133.0, guess, 1.0, 0.05);
       INFO("root " << root << ", guess " << guess);
       CHECK(std::abs(r.a_pl - root) <= 0.025 + 1e-12);  // the middle of a bracket at most 0.05 wide
-      CHECK(r.lo <= root + 1e-9);  // the root, to the rounding of k a_pl
+      CHECK(r.lo <= root + 1e-9);                       // the root, to the rounding of k a_pl
       CHECK(r.hi >= root - 1e-9);
       CHECK(r.trials.size() <= 12);
       // The spread: the trial's a_half spread (0.2 au) over the slope 133 / root.
@@ -326,7 +332,8 @@ TEST_CASE("Fomalhaut calibration brackets a sign change of a noisy edge", "[foma
   // sign change of a_half - 133, and lie within the ripple's reach of the
   // smooth root (0.3 au / slope 1.22 = 0.25 au).
   const double root = 108.6;
-  const auto r = fomalhaut::calibrate_a_pl([&](double a) { return synthetic_edge(a, root, 0.3); }, 133.0, 109.0, 1.0, 0.25);
+  const auto r =
+      fomalhaut::calibrate_a_pl([&](double a) { return synthetic_edge(a, root, 0.3); }, 133.0, 109.0, 1.0, 0.25);
   const double flo = synthetic_edge(r.lo, root, 0.3).a_half - 133, fhi = synthetic_edge(r.hi, root, 0.3).a_half - 133;
   CHECK(flo * fhi <= 0);
   CHECK(r.hi - r.lo <= 0.25 + 1e-12);

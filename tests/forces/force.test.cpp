@@ -73,8 +73,8 @@ TEST_CASE("force_sum adds its terms; the parts split them by velocity dependence
   keeler::detail::add_acceleration_part<false>(sum, f, q.view(), q.accel());
   CHECK(q.ax == 0.25);
   one_particle r;
-  keeler::detail::add_acceleration_part<true>(keeler::midpoint_kick<keeler::force_sum<push, drag>>{sum}, f,
-                                              r.view(), r.accel());
+  keeler::detail::add_acceleration_part<true>(keeler::midpoint_kick<keeler::force_sum<push, drag>>{sum}, f, r.view(),
+                                              r.accel());
   CHECK(r.ax == -0.5);
   one_particle s;
   keeler::detail::add_acceleration_part<true>(push{1}, f, s.view(), s.accel());  // a single position-only term
@@ -91,8 +91,9 @@ TEST_CASE("the central fraction of a sum is the sum of its terms'", "[forces]") 
   CHECK(phi == Approx(0.1 + 2 * 0.3).epsilon(1e-15));
 }
 
-TEST_CASE("the integrators' input check: its vectorized pass accepts exactly what the particle-by-particle rules accept",
-          "[forces][errors]") {
+TEST_CASE(
+    "the integrators' input check: its vectorized pass accepts exactly what the particle-by-particle rules accept",
+    "[forces][errors]") {
   // check_particles_for first runs one vectorized pass and, only if that
   // finds a fault, the per-particle checks that name it. If the pass
   // accepted a state the rules reject, a bad state would reach the
@@ -163,5 +164,6 @@ TEST_CASE("the integrators' input check: its vectorized pass accepts exactly wha
   // Two faults: the message names the first.
   auto b = batch();
   b.vy()[30] = nan, b.vx()[12] = inf;
-  CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"), "where: v.x = inf must be finite (particle id 112)");
+  CHECK_THROWS_WITH(keeler::detail::check_particles_for<keeler::no_force>(b, "where"),
+                    "where: v.x = inf must be finite (particle id 112)");
 }

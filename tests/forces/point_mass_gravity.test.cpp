@@ -72,7 +72,8 @@ TEST_CASE("point-mass kernel: bodies per particle (lanes) and shared bodies agre
   s.velocity.assign(6, vec3<>::Zero()), s.hill.assign(6, 0.0);
   std::vector<double> bx(n, 0.0), by(n, 0.0), bz(n, 0.0), zero(n, 0.0);
   keeler::point_mass_gravity{}.add_acceleration(
-      s.view(0), keeler::particle_view<>{x.data(), y.data(), z.data(), zero.data(), zero.data(), zero.data(), zero.data(), n},
+      s.view(0),
+      keeler::particle_view<>{x.data(), y.data(), z.data(), zero.data(), zero.data(), zero.data(), zero.data(), n},
       keeler::acceleration_view<>{bx.data(), by.data(), bz.data(), n});
   double worst = 0;
   for (std::size_t i = 0; i < n; ++i)

@@ -35,7 +35,8 @@ TEST_CASE("the Burns-Lamy-Soter acceleration at a point", "[radiation]") {
   const vec3<> grav = -gm / 25 * r_hat;
   CHECK(keeler_test::rel_err(bs.acceleration(0, s, beta), vec3<>(grav + rad)) < 1e-15);
   // Only the radial pressure without PR drag; nothing at beta = 0.
-  CHECK(keeler_test::rel_err(make(false, 1e-8).acceleration(0, s, beta), vec3<>(grav + gm * beta / 25 * r_hat)) < 1e-15);
+  CHECK(keeler_test::rel_err(make(false, 1e-8).acceleration(0, s, beta), vec3<>(grav + gm * beta / 25 * r_hat)) <
+        1e-15);
   CHECK(keeler_test::rel_err(bs.acceleration(0, s, 0.0), grav) < 1e-15);
 }
 
@@ -86,8 +87,8 @@ TEST_CASE("Poynting-Robertson drag: orbit-averaged da/dt and de/dt", "[radiation
   const double dadt = (el.a - a0) / T, dedt = (el.e - e0) / T;
   const double dadt_th = keeler::pr_drag_da_dt(gm, beta, a0, e0);  // the same formula, from radiation.hpp
   const double dedt_th = -(5 * eta / (2 * a0 * a0)) * e0 / std::sqrt(1 - e0 * e0);
-  INFO("PR drag over 10 orbits: da/dt " << dadt << " (theory " << dadt_th << "), de/dt " << dedt
-       << " (theory " << dedt_th << ")");
+  INFO("PR drag over 10 orbits: da/dt " << dadt << " (theory " << dadt_th << "), de/dt " << dedt << " (theory "
+                                        << dedt_th << ")");
   CHECK(dadt == Approx(dadt_th).epsilon(0.01));
   CHECK(dedt == Approx(dedt_th).epsilon(0.01));
 }
@@ -104,7 +105,8 @@ TEST_CASE("Poynting-Robertson drag: a circular orbit decays as a^2 = a0^2 - 4 et
   bs.integrate(b, 0, t);
   const auto el = keeler::elements_from_state(b.state(0), gmr);
   const double a2 = a0 * a0 - 4 * eta * t;
-  INFO("PR decay: a = " << el.a << ", theory " << std::sqrt(a2) << "; decay time " << c_au * a0 * a0 / (4 * gm * beta) << " yr");
+  INFO("PR decay: a = " << el.a << ", theory " << std::sqrt(a2) << "; decay time " << c_au * a0 * a0 / (4 * gm * beta)
+                        << " yr");
   CHECK(el.a * el.a == Approx(a2).epsilon(0.01 * (a0 * a0 - a2) / a2));
   CHECK(el.e < 0.01);
 }

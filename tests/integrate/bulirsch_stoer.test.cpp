@@ -52,7 +52,7 @@ TEST_CASE("Bulirsch-Stoer on a Kepler orbit with e = 0.9: error follows eps", "[
     const double err = keeler_test::rel_err(b.position(0), exact.r);
     errs.push_back(err);
     INFO("Kepler e = 0.9, 10 periods, eps = " << eps << ": |dr|/r = " << err << ", accepted " << st.accepted
-         << ", rejected " << st.rejected << ", rhs " << st.rhs);
+                                              << ", rejected " << st.rejected << ", rhs " << st.rhs);
   }
   // Global error proportional to eps (tolerance proportionality): the
   // log-log slope over six decades lies near 1.
@@ -96,7 +96,7 @@ TEST_CASE("Bulirsch-Stoer on the Arenstorf orbit", "[bulirsch_stoer]") {
     const auto st = bs.integrate(b, 0, T);
     errs.push_back((b.position(0) - s1.r).norm());
     INFO("Arenstorf, eps = " << eps << ": closure error " << errs.back() << ", accepted " << st.accepted
-         << ", rejected " << st.rejected << ", rhs " << st.rhs);
+                             << ", rejected " << st.rejected << ", rhs " << st.rhs);
   }
   CHECK(errs[1] < errs[0]);
   CHECK(errs[2] < errs[1]);
@@ -112,7 +112,8 @@ TEST_CASE("gravity only: Bulirsch-Stoer and Wisdom-Holman at small dt agree", "[
   const auto all = anchors::particles(40, 8);
   keeler::particle_batch<> start;
   for (std::size_t i = 0; i < all.size() && start.size() < 6; ++i)
-    if (keeler::elements_from_state(all.state(i), anchors::gm_star()).a >= 130) start.push_back(all.id(i), all.state(i));
+    if (keeler::elements_from_state(all.state(i), anchors::gm_star()).a >= 130)
+      start.push_back(all.id(i), all.state(i));
   const auto pl = anchors::planet();
   auto bs = make(anchors::gm_star(), {{anchors::gm_planet(), pl}}, 1e-12);
   auto ref = start;
@@ -122,7 +123,8 @@ TEST_CASE("gravity only: Bulirsch-Stoer and Wisdom-Holman at small dt agree", "[
     auto p = start;
     wh.integrate(p, 0, 1e4);
     double worst = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, keeler_test::rel_err(p.position(i), ref.position(i)));
+    for (std::size_t i = 0; i < p.size(); ++i)
+      worst = std::max(worst, keeler_test::rel_err(p.position(i), ref.position(i)));
     return worst;
   };
   const double d2 = wh_diff(2.0), d1 = wh_diff(1.0);
@@ -153,9 +155,11 @@ TEST_CASE("Bulirsch-Stoer: thread count and particle order change nothing", "[bu
 }
 
 TEST_CASE("Bulirsch-Stoer removes particles past r_max", "[bulirsch_stoer]") {
-  keeler::bulirsch_stoer bs(fixed(anchors::gm_star(), {}), {}, keeler::radiation_force<>{}, keeler::hill_or_distance(1000.0));
+  keeler::bulirsch_stoer bs(fixed(anchors::gm_star(), {}), {}, keeler::radiation_force<>{},
+                            keeler::hill_or_distance(1000.0));
   keeler::particle_batch<> b;
-  b.push_back(5, cartesian_state<>{{130, 0, 0}, {0, std::sqrt(anchors::gm_star() / 130), 0}}, 0.7);  // unbound at beta 0.7
+  b.push_back(5, cartesian_state<>{{130, 0, 0}, {0, std::sqrt(anchors::gm_star() / 130), 0}},
+              0.7);  // unbound at beta 0.7
   bs.integrate(b, 0, 1e5);
   CHECK(b.empty());
   REQUIRE(bs.removals().size() == 1);
@@ -192,7 +196,8 @@ TEST_CASE("radiation in the Wisdom-Holman map against Bulirsch-Stoer", "[bulirsc
   const auto all = anchors::particles(60, 12);
   keeler::particle_batch<> start;
   for (std::size_t i = 0; i < all.size() && start.size() < 6; ++i)
-    if (keeler::elements_from_state(all.state(i), anchors::gm_star()).a >= 135) start.push_back(all.id(i), all.state(i), beta);
+    if (keeler::elements_from_state(all.state(i), anchors::gm_star()).a >= 135)
+      start.push_back(all.id(i), all.state(i), beta);
   const auto pl = anchors::planet();
   bs_rad bs(fixed(anchors::gm_star(), {{anchors::gm_planet(), pl}}), {.eps_rel = 1e-12});
   auto ref = start;
@@ -204,12 +209,13 @@ TEST_CASE("radiation in the Wisdom-Holman map against Bulirsch-Stoer", "[bulirsc
     auto p = start;
     wh.integrate(p, 0, 1e4);
     double worst = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, keeler_test::rel_err(p.position(i), ref.position(i)));
+    for (std::size_t i = 0; i < p.size(); ++i)
+      worst = std::max(worst, keeler_test::rel_err(p.position(i), ref.position(i)));
     return worst;
   };
   const double d1 = wh_diff(1e4 / 240), d2 = wh_diff(1e4 / 480);
   INFO("WH with radiation (beta = 0.05) vs BS over 1e4 yr: |dr|/r = " << d1 << " at dt = 41.7 yr, " << d2
-       << " at 20.8 yr; ratio " << d1 / d2);
+                                                                      << " at 20.8 yr; ratio " << d1 / d2);
   CHECK(d1 < 1e-2);
   CHECK(d1 / d2 == Approx(4).epsilon(0.3));
 }
@@ -228,7 +234,7 @@ TEST_CASE("Bulirsch-Stoer lanes: a particle's result does not depend on its comp
   auto together = all;
   const auto st = bs.integrate(together, 0, 3000);
   INFO(n << " grains: " << st.rhs << " right-hand sides in " << st.lane_evaluations << " lane evaluations ("
-       << 100.0 * double(st.rhs) / double(st.lane_evaluations) << "% of lanes busy)");
+         << 100.0 * double(st.rhs) / double(st.lane_evaluations) << "% of lanes busy)");
   std::uint64_t rhs_alone = 0, accepted_alone = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
     keeler::particle_batch<> one;
@@ -286,7 +292,8 @@ TEST_CASE("Bulirsch-Stoer backward in time returns to the start; t1 = t0 changes
   bs.integrate(b, 0, 2000);
   bs.integrate(b, 2000, 0);
   double worst = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) worst = std::max(worst, keeler_test::rel_err(b.position(i), start.position(i)));
+  for (std::size_t i = 0; i < b.size(); ++i)
+    worst = std::max(worst, keeler_test::rel_err(b.position(i), start.position(i)));
   INFO("BS forward and back over 2000 yr at eps 1e-12: worst |dr|/r = " << worst);
   CHECK(worst < 1e-8);
   auto c = start;
@@ -295,7 +302,8 @@ TEST_CASE("Bulirsch-Stoer backward in time returns to the start; t1 = t0 changes
   CHECK(st.rejected == 0);
 }
 
-TEST_CASE("Bulirsch-Stoer observer: exact times, in order, accurate, and the run unchanged", "[bulirsch_stoer][observer]") {
+TEST_CASE("Bulirsch-Stoer observer: exact times, in order, accurate, and the run unchanged",
+          "[bulirsch_stoer][observer]") {
   // Requested times between and at the particles' step ends, unsorted. A
   // time inside a lane's step is reached by a copy of its state; the
   // particles' own steps, results and step counts are those without the
@@ -328,7 +336,8 @@ TEST_CASE("Bulirsch-Stoer observer: exact times, in order, accurate, and the run
     auto c = start;
     bs.integrate(c, 0, seen[k]);
     double worst = 0;
-    for (std::size_t i = 0; i < c.size(); ++i) worst = std::max(worst, keeler_test::rel_err(snaps[k].position(i), c.position(i)));
+    for (std::size_t i = 0; i < c.size(); ++i)
+      worst = std::max(worst, keeler_test::rel_err(snaps[k].position(i), c.position(i)));
     INFO("BS observation at t = " << seen[k] << " vs a run ending there: " << worst);
     CHECK(worst < 1e-8);
   }
@@ -339,8 +348,10 @@ TEST_CASE("Bulirsch-Stoer: grains of many beta in one batch come out as in one-b
   // particle; each must come out bitwise as in a run of its beta alone.
   const auto parents = anchors::particles(30, 31);
   keeler::particle_batch<> mixed;
-  for (std::size_t i = 0; i < parents.size(); ++i) mixed.push_back(parents.id(i), parents.state(i), 0.4 * double(i % 5) / 4);
-  keeler::bulirsch_stoer bs(anchors_system(), {.threads = 2}, keeler::radiation_force<>{}, keeler::hill_or_distance(1e4));
+  for (std::size_t i = 0; i < parents.size(); ++i)
+    mixed.push_back(parents.id(i), parents.state(i), 0.4 * double(i % 5) / 4);
+  keeler::bulirsch_stoer bs(anchors_system(), {.threads = 2}, keeler::radiation_force<>{},
+                            keeler::hill_or_distance(1e4));
   auto m = mixed;
   bs.integrate(m, 0, 5000);
   const std::size_t removed_mixed = bs.removals().size();

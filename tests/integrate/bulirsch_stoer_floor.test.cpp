@@ -36,8 +36,8 @@ struct floor_setup {
     // Eight grains at a = 140-145 au, e = 0.11, outside the planet's chaotic
     // zone (which would amplify any error), ten orbits of the first.
     for (int k = 0; k < 8; ++k) {
-      const auto el = keeler::orbital_elements<>::from_mean_anomaly(140.0 + 0.7 * k, 0.11, 0.01, 0.3 + k,
-                                                                    -0.3 - k, 1.0 + 2.3 * k);
+      const auto el =
+          keeler::orbital_elements<>::from_mean_anomaly(140.0 + 0.7 * k, 0.11, 0.01, 0.3 + k, -0.3 - k, 1.0 + 2.3 * k);
       start.push_back(k, keeler::state_from_elements(el, anchors::gm_star()), beta);
     }
     t_end = 10 * 2 * std::numbers::pi * std::sqrt(std::pow(140.0, 3) / (anchors::gm_star() * (1 - beta)));
@@ -99,7 +99,8 @@ TEST_CASE("Bulirsch-Stoer reaches the double-precision floor over ten orbits", "
     for (std::size_t k = 0; k < s.start.size(); ++k) {
       ref.push_back(s.reference(k, 1e-19L));
       const state6 coarse = s.reference(k, 1e-17L);
-      ref_err = std::max(ref_err, floor_setup::distance(ref.back(), {double(coarse[0]), double(coarse[1]), double(coarse[2])}));
+      ref_err = std::max(ref_err,
+                         floor_setup::distance(ref.back(), {double(coarse[0]), double(coarse[1]), double(coarse[2])}));
     }
     INFO("beta = " << beta << ", reference 1e-17 vs 1e-19: " << ref_err);
     REQUIRE(ref_err < 1e-14);  // the reference is good to far below the floor tested

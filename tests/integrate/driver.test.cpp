@@ -20,8 +20,8 @@ struct probe_options {
 };
 class probe : public keeler::integrator_driver<probe_options, keeler::fixed_orbit_planets<>, keeler::no_force,
                                                keeler::no_removal> {
-  using driver = keeler::integrator_driver<probe_options, keeler::fixed_orbit_planets<>, keeler::no_force,
-                                           keeler::no_removal>;
+  using driver =
+      keeler::integrator_driver<probe_options, keeler::fixed_orbit_planets<>, keeler::no_force, keeler::no_removal>;
 
  public:
   explicit probe(keeler::fixed_orbit_planets<> s) : driver(std::move(s), {2.5}, {}, {}) {}
@@ -39,7 +39,8 @@ keeler::removal_record<> removed(std::int64_t id, double t) {
 TEST_CASE("the fingerprint: the kind, the integrator's settings, then the masses", "[driver]") {
   const double gm_star = keeler::constants::G * 2.3, gm_pl = 0.0377;
   const keeler::fixed_orbit_planets<> sys(
-      gm_star, {{gm_pl, keeler::state_from_elements(keeler::orbital_elements<>{109.0, 0.1, 0, 0, 0, 0}, gm_star + gm_pl)}});
+      gm_star,
+      {{gm_pl, keeler::state_from_elements(keeler::orbital_elements<>{109.0, 0.1, 0, 0, 0, 0}, gm_star + gm_pl)}});
   CHECK(probe(sys).fingerprint() == std::vector<double>{100.0, 2.5, gm_star, gm_pl});
   // The library's integrators name theirs: the kinds differ, so neither continues the other's checkpoint.
   const auto wh = keeler::wisdom_holman(sys, {.dt = 3.0}).fingerprint();

@@ -43,11 +43,13 @@ TEST_CASE("a checkpointed Wisdom-Holman run resumed after interruptions is bitwi
   const keeler::nbody_planets<> planet(anchors::gm_star(), {{10 * anchors::gm_planet(), anchors::planet()}});
   const double dt = 15000 * keeler::constants::day;
   auto make = [&] {
-    return keeler::wisdom_holman(planet, {.dt = dt, .threads = 2}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+    return keeler::wisdom_holman(planet, {.dt = dt, .threads = 2}, keeler::no_force{},
+                                 keeler::hill_or_distance(1000.0));
   };
   auto run = [&](const fs::path& dir, std::size_t max_chunks, double tag = 42.0) {
     auto wh = make();  // a fresh integrator per call, as after a restart
-    return keeler::run_checkpointed(wh, start, 0.0, 460 * dt, {.dir = dir, .chunk = 100 * dt, .fingerprint = {tag}, .max_chunks = max_chunks});
+    return keeler::run_checkpointed(wh, start, 0.0, 460 * dt,
+                                    {.dir = dir, .chunk = 100 * dt, .fingerprint = {tag}, .max_chunks = max_chunks});
   };
   const auto whole = run(fresh("whole"), std::size_t(-1));
   CHECK(whole.chunks_run == 5);
@@ -81,13 +83,13 @@ TEST_CASE("progress is reported after each committed chunk, counting chunks read
   const auto dir = fresh("progress");
   auto run = [&](std::size_t max_chunks) {
     keeler::wisdom_holman wh(planet, {.dt = dt}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
-    return keeler::run_checkpointed(wh, start, 0.0, 460 * dt,
-                                    {.dir = dir, .chunk = 100 * dt, .max_chunks = max_chunks,
-                                     .on_chunk = [&](const keeler::chunk_report<>& r) {
-                                       // Called once the chunk is on the disk: a reader finds it.
-                                       CHECK(keeler::read_checkpoint(dir)->at("chunks").data.at(0) == double(r.chunks_done));
-                                       seen.push_back(r);
-                                     }});
+    return keeler::run_checkpointed(
+        wh, start, 0.0, 460 * dt,
+        {.dir = dir, .chunk = 100 * dt, .max_chunks = max_chunks, .on_chunk = [&](const keeler::chunk_report<>& r) {
+           // Called once the chunk is on the disk: a reader finds it.
+           CHECK(keeler::read_checkpoint(dir)->at("chunks").data.at(0) == double(r.chunks_done));
+           seen.push_back(r);
+         }});
   };
   run(2);
   const auto rest = run(std::size_t(-1));  // resumed: chunks 3 to 5
@@ -114,11 +116,14 @@ TEST_CASE("the same driver runs Bulirsch-Stoer, and an observer sees each chunk'
   const auto p = anchors::particles(20, 6);
   for (std::size_t i = 0; i < p.size(); ++i) start.push_back(p.id(i), p.state(i), i % 2 ? 0.1 : 0.3);
   const keeler::fixed_orbit_planets<> sys(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
-  auto make = [&] { return keeler::bulirsch_stoer(sys, {.eps_rel = 1e-10}, keeler::radiation_force<>{}, keeler::hill_or_distance(1e4)); };
+  auto make = [&] {
+    return keeler::bulirsch_stoer(sys, {.eps_rel = 1e-10}, keeler::radiation_force<>{}, keeler::hill_or_distance(1e4));
+  };
   std::vector<double> seen;
   auto obs = keeler::observe_every(500.0, [&](double t, const keeler::particle_batch<>&) { seen.push_back(t); });
   auto bs1 = make();
-  const auto whole = keeler::run_checkpointed(bs1, start, 0.0, 3000.0, {.dir = fresh("bs_whole"), .chunk = 1000.0}, obs);
+  const auto whole =
+      keeler::run_checkpointed(bs1, start, 0.0, 3000.0, {.dir = fresh("bs_whole"), .chunk = 1000.0}, obs);
   CHECK(seen == std::vector<double>{0, 500, 1000, 1500, 2000, 2500, 3000});
   const auto dir = fresh("bs_parts");
   auto bs2 = make();
@@ -135,8 +140,8 @@ TEST_CASE("Bulirsch-Stoer on integrated planets runs checkpointed and resumes bi
   // false), so a resumed run rebuilds its table from the same system. Two
   // planets that perturb each other, grains of two beta, 3 chunks of 400 yr;
   // killed after the first chunk and resumed by a fresh integrator.
-  using bs_nbody = keeler::bulirsch_stoer<keeler::nbody_planets<>, keeler::radiation_force<>,
-                                          keeler::hill_or_distance_removal<>>;
+  using bs_nbody =
+      keeler::bulirsch_stoer<keeler::nbody_planets<>, keeler::radiation_force<>, keeler::hill_or_distance_removal<>>;
   using wh_nbody = keeler::wisdom_holman<keeler::nbody_planets<>>;
   STATIC_REQUIRE(keeler::integrator<bs_nbody>);
   STATIC_REQUIRE(keeler::integrator<wh_nbody>);
@@ -160,7 +165,8 @@ TEST_CASE("Bulirsch-Stoer on integrated planets runs checkpointed and resumes bi
   CHECK(whole.chunks_run == 3);
   const auto dir = fresh("bsn_parts");
   auto bs2 = make();
-  CHECK(keeler::run_checkpointed(bs2, start, 0.0, 1200.0, {.dir = dir, .chunk = 400.0, .max_chunks = 1}).chunks_run == 1);
+  CHECK(keeler::run_checkpointed(bs2, start, 0.0, 1200.0, {.dir = dir, .chunk = 400.0, .max_chunks = 1}).chunks_run ==
+        1);
   auto bs3 = make();
   const auto rest = keeler::run_checkpointed(bs3, start, 0.0, 1200.0, {.dir = dir, .chunk = 400.0});
   CHECK(rest.chunks_run == 2);
@@ -173,5 +179,6 @@ TEST_CASE("Bulirsch-Stoer on integrated planets runs checkpointed and resumes bi
   wh_nbody wh(planets, {.dt = 1.0});
   keeler::particle_batch<> bound;
   for (std::size_t i = 0; i < p.size(); ++i) bound.push_back(p.id(i), p.state(i));
-  CHECK_THROWS_AS(keeler::run_checkpointed(wh, bound, 0.0, 1200.0, {.dir = dir, .chunk = 400.0}), keeler::invalid_input);
+  CHECK_THROWS_AS(keeler::run_checkpointed(wh, bound, 0.0, 1200.0, {.dir = dir, .chunk = 400.0}),
+                  keeler::invalid_input);
 }

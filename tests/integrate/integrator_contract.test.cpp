@@ -49,7 +49,8 @@ double max_rel_diff(const keeler::particle_batch<>& a, const keeler::particle_ba
 }  // namespace
 
 TEST_CASE("the integrators share one shape", "[contract]") {
-  using wh = keeler::wisdom_holman<keeler::nbody_planets<>, keeler::midpoint_kick<gas_drag>, keeler::hill_or_distance_removal<>>;
+  using wh = keeler::wisdom_holman<keeler::nbody_planets<>, keeler::midpoint_kick<gas_drag>,
+                                   keeler::hill_or_distance_removal<>>;
   using bs = keeler::bulirsch_stoer<keeler::fixed_orbit_planets<>, gas_drag>;
   STATIC_REQUIRE(keeler::integrator<wh>);
   STATIC_REQUIRE(keeler::integrator<bs>);
@@ -87,8 +88,8 @@ TEST_CASE("a user's gas drag: the same physics in both integrators", "[contract]
   keeler::particle_batch<> start;
   for (std::size_t i = 0; i < all.size() && start.size() < 6; ++i)
     if (keeler::elements_from_state(all.state(i), gm).a >= 132) start.push_back(all, i);
-  keeler::bulirsch_stoer bs(keeler::fixed_orbit_planets<>(gm, {{anchors::gm_planet(), anchors::planet()}}), {.eps_rel = 1e-12},
-                            gas_drag{t_s});
+  keeler::bulirsch_stoer bs(keeler::fixed_orbit_planets<>(gm, {{anchors::gm_planet(), anchors::planet()}}),
+                            {.eps_rel = 1e-12}, gas_drag{t_s});
   auto ref = start;
   bs.integrate(ref, 0, 1e4);
   auto wh_diff = [&](double dt) {
@@ -99,8 +100,8 @@ TEST_CASE("a user's gas drag: the same physics in both integrators", "[contract]
     return max_rel_diff(w, ref);
   };
   const double d1 = wh_diff(1e4 / 240), d2 = wh_diff(1e4 / 480), d3 = wh_diff(1e4 / 960);
-  INFO("gas drag (t_stop = 3000 yr) with the planet, WH vs BS over 1e4 yr: " << d1 << ", " << d2 << ", " << d3
-       << " at dt = 41.7, 20.8, 10.4 yr; ratios " << d1 / d2 << ", " << d2 / d3);
+  INFO("gas drag (t_stop = 3000 yr) with the planet, WH vs BS over 1e4 yr: "
+       << d1 << ", " << d2 << ", " << d3 << " at dt = 41.7, 20.8, 10.4 yr; ratios " << d1 / d2 << ", " << d2 / d3);
   CHECK(d1 / d2 == Approx(4).epsilon(0.15));
   CHECK(d2 / d3 == Approx(4).epsilon(0.15));
 }
@@ -114,8 +115,8 @@ TEST_CASE("grains of many beta in one Wisdom-Holman run, each as alone; their wi
   for (std::size_t i = 0; i < parents.size(); ++i) mixed.push_back(parents.id(i), parents.state(i), betas[i % 4]);
   const keeler::nbody_planets<> sys(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
   auto run = [&](keeler::particle_batch<> b) {
-    keeler::wisdom_holman wh(sys, {.dt = anchors::dt(), .threads = 2}, keeler::midpoint_kick<keeler::radiation_force<>>{},
-                             keeler::hill_or_distance(1e4));
+    keeler::wisdom_holman wh(sys, {.dt = anchors::dt(), .threads = 2},
+                             keeler::midpoint_kick<keeler::radiation_force<>>{}, keeler::hill_or_distance(1e4));
     wh.integrate(b, 0, 300 * anchors::dt());
     return b;
   };
@@ -140,7 +141,8 @@ TEST_CASE("grains of many beta in one Wisdom-Holman run, each as alone; their wi
   together.add(m, anchors::gm_star());
   const auto a = together.surface_density(), b = sum_of_parts.surface_density();
   double worst = 0, peak = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::abs(a[i] - b[i])), peak = std::max(peak, b[i]);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, std::abs(a[i] - b[i])), peak = std::max(peak, b[i]);
   CHECK(worst <= 1e-13 * peak);
   CHECK(together.bound_orbits() == sum_of_parts.bound_orbits());
 }

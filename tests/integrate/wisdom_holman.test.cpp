@@ -39,8 +39,9 @@ keeler::nbody_planets<> planets(double gm_star, std::vector<massive_body<>> p, d
 // elements: a = 5.2026, 9.5549 au; e = 0.0485, 0.0555; small inclinations.
 std::vector<massive_body<>> jupiter_saturn() {
   const double gm_sun = G, gm_j = G / 1047.3486, gm_s = G / 3497.898;
-  return {{gm_j, keeler::state_from_elements(orbital_elements<>{5.2026, 0.0485, 0.0228, 1.75, 4.78, 0.3}, gm_sun + gm_j)},
-          {gm_s, keeler::state_from_elements(orbital_elements<>{9.5549, 0.0555, 0.0434, 1.98, 5.92, 2.1}, gm_sun + gm_s)}};
+  return {
+      {gm_j, keeler::state_from_elements(orbital_elements<>{5.2026, 0.0485, 0.0228, 1.75, 4.78, 0.3}, gm_sun + gm_j)},
+      {gm_s, keeler::state_from_elements(orbital_elements<>{9.5549, 0.0555, 0.0434, 1.98, 5.92, 2.1}, gm_sun + gm_s)}};
 }
 
 // The planets' energy, synchronized, every `every` steps (one integrate()
@@ -122,8 +123,8 @@ TEST_CASE("Jupiter-Saturn: energy error bounded, no secular drift, order 2", "[w
     }
     const double first = (mean_err[0] + mean_err[1] + mean_err[2]) / 3;
     const double last = (mean_err[97] + mean_err[98] + mean_err[99]) / 3;
-    INFO("Jupiter-Saturn, dt = P_J/20.3, 1e5 orbits: max |dE/E| = " << worst
-         << ", mean error first 3% " << first << ", last 3% " << last);
+    INFO("Jupiter-Saturn, dt = P_J/20.3, 1e5 orbits: max |dE/E| = " << worst << ", mean error first 3% " << first
+                                                                    << ", last 3% " << last);
     // The WH error is the oscillation of a modified Hamiltonian: bounded
     // (< 1e-4 at this step) and without trend (means agree to 10% of the max).
     CHECK(worst < 1e-4);
@@ -163,9 +164,9 @@ TEST_CASE("forward N steps then backward N steps returns to the start", "[wisdom
   };
   const auto [med0, p90_0, max0, pl0] = there_and_back(0.0);
   const auto [med1, p90_1, max1, pl1] = there_and_back(1.0);
-  INFO("2000 steps forward and back, |dr|/r: massless planet median " << med0 << ", 90% " << p90_0
-       << ", max " << max0 << "; 1 M_J planet median " << med1 << ", 90% " << p90_1 << ", max "
-       << max1 << "; planet " << pl1);
+  INFO("2000 steps forward and back, |dr|/r: massless planet median "
+       << med0 << ", 90% " << p90_0 << ", max " << max0 << "; 1 M_J planet median " << med1 << ", 90% " << p90_1
+       << ", max " << max1 << "; planet " << pl1);
   CHECK(med1 < 3 * med0);
   CHECK(p90_1 < 3 * p90_0);
   CHECK(max0 < 1e-10);
@@ -269,7 +270,8 @@ TEST_CASE("removal inside the Hill sphere and beyond r_max, with cause and time"
   // 3: a quiet belt particle that must survive.
   tp.push_back(3, keeler::state_from_elements(orbital_elements<>{130, 0.1, 0.01, 0, 0, 2.0}, gm_s));
   const double dt = anchors::dt();
-  keeler::wisdom_holman wh(planets(gm_s, {{gm_p, pl}}), {.dt = dt}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+  keeler::wisdom_holman wh(planets(gm_s, {{gm_p, pl}}), {.dt = dt}, keeler::no_force{},
+                           keeler::hill_or_distance(1000.0));
   wh.integrate(tp, 0, 200 * dt);
   const auto& rem = wh.removals();
   REQUIRE(rem.size() == 2);
@@ -356,9 +358,9 @@ TEST_CASE("ANCHORS particles against an independent RK4 reference", "[wisdom_hol
   const double h1 = wh_helio_error(dt1), h2 = wh_helio_error(dt2);
   // 15000 d does not divide 10^4 yr: the run ends with a shorter step.
   const double e15000 = wh_error(anchors::dt());
-  INFO("WH vs RK4 over 1e4 yr: worst |dr|/r = " << e1 << " at dt = " << dt1 << " yr, " << e2
-       << " at dt/2; ratio " << e1 / e2 << "; heliocentric frame " << h1 << ", " << h2 << " (ratio " << h1 / h2
-       << "); dt = 15000 d with a partial last step " << e15000);
+  INFO("WH vs RK4 over 1e4 yr: worst |dr|/r = " << e1 << " at dt = " << dt1 << " yr, " << e2 << " at dt/2; ratio "
+                                                << e1 / e2 << "; heliocentric frame " << h1 << ", " << h2 << " (ratio "
+                                                << h1 / h2 << "); dt = 15000 d with a partial last step " << e15000);
   // Error model: |dr|/r ~ C eps (n dt)^2 (1 + n t), eps = m/M*, n the mean
   // motion at 130 au: periodic terms plus a phase drift from the O(eps dt^2)
   // error in the frequencies. Measured C ~ 2; the check allows 4.
@@ -385,7 +387,8 @@ TEST_CASE("invalid Wisdom-Holman input throws naming the value", "[wisdom_holman
   CHECK_THROWS_WITH(wh_plain(sys, {.dt = 1.0, .chunk_particles = 0}),
                     "wisdom_holman: options.chunk_particles = 0 must be >= 1");
   CHECK_THROWS_WITH(planets(-1.0, {}), "nbody_planets: gm_star = -1 must be > 0");
-  CHECK_THROWS_WITH(planets(1.0, {{-0.1, anchors::planet()}}), "nbody_planets: planet 1 gm = -0.10000000000000001 must be >= 0");
+  CHECK_THROWS_WITH(planets(1.0, {{-0.1, anchors::planet()}}),
+                    "nbody_planets: planet 1 gm = -0.10000000000000001 must be >= 0");
   CHECK_THROWS_WITH(keeler::hill_or_distance(-5.0), "beyond_distance_rule: r_max = -5 must be > 0");
   // The map carries its planets: a call must start where they are.
   wh_plain wh(sys, {.dt = 1.0});
@@ -425,7 +428,8 @@ TEST_CASE("Wisdom-Holman observer: exact times, in order, and the run unchanged"
   without.integrate(b2, 0, 400 * dt);
   REQUIRE(b1.size() == b2.size());
   std::size_t differ = 0;
-  for (std::size_t i = 0; i < b1.size(); ++i) differ += b1.position(i) != b2.position(i) || b1.velocity(i) != b2.velocity(i);
+  for (std::size_t i = 0; i < b1.size(); ++i)
+    differ += b1.position(i) != b2.position(i) || b1.velocity(i) != b2.velocity(i);
   CHECK(differ == 0);
   CHECK(with.removals().size() == without.removals().size());
   // The first snapshot is the start; the last, the end state.
@@ -441,14 +445,16 @@ TEST_CASE("Wisdom-Holman observer: exact times, in order, and the run unchanged"
     double worst = 0;
     for (std::size_t i = 0; i < b.size(); ++i) {
       REQUIRE(b.id(i) == snaps[k].id(i));
-      worst = std::max({worst, rel_err(snaps[k].position(i), b.position(i)), rel_err(snaps[k].velocity(i), b.velocity(i))});
+      worst =
+          std::max({worst, rel_err(snaps[k].position(i), b.position(i)), rel_err(snaps[k].velocity(i), b.velocity(i))});
     }
     INFO("observation at t = " << want[k] << " yr (between step ends) vs a run ending there: " << worst);
     CHECK(worst < 1e-11);
   }
 }
 
-TEST_CASE("Wisdom-Holman with planets on fixed orbits: the heliocentric frame, removal and threads", "[wisdom_holman]") {
+TEST_CASE("Wisdom-Holman with planets on fixed orbits: the heliocentric frame, removal and threads",
+          "[wisdom_holman]") {
   // The same one-planet system, the planet from its fixed orbit: the
   // survivors' count after 10^4 steps agrees with the barycentric map's to
   // within the few particles whose chaotic orbits fall either way (the two
@@ -456,8 +462,9 @@ TEST_CASE("Wisdom-Holman with planets on fixed orbits: the heliocentric frame, r
   const double dt = anchors::dt();
   const auto start = anchors::particles(2000, 13);
   auto run_fixed = [&](unsigned threads) {
-    keeler::wisdom_holman wh(keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
-                             {.dt = dt, .threads = threads}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
+    keeler::wisdom_holman wh(
+        keeler::fixed_orbit_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
+        {.dt = dt, .threads = threads}, keeler::no_force{}, keeler::hill_or_distance(1000.0));
     auto b = start;
     wh.integrate(b, 0, 1e4 * dt);
     return b;
@@ -469,8 +476,8 @@ TEST_CASE("Wisdom-Holman with planets on fixed orbits: the heliocentric frame, r
   own.integrate(b, 0, 1e4 * dt);
   REQUIRE(f1.size() == f2.size());
   for (std::size_t i = 0; i < f1.size(); ++i) CHECK(f1.position(i) == f2.position(i));
-  INFO("survivors after 1e4 steps: heliocentric (fixed orbit) " << f1.size() << ", barycentric (own planet) " << b.size()
-       << " of " << start.size());
+  INFO("survivors after 1e4 steps: heliocentric (fixed orbit) " << f1.size() << ", barycentric (own planet) "
+                                                                << b.size() << " of " << start.size());
   const double sigma = std::sqrt(double(b.size()) * (1 - double(b.size()) / double(start.size())));
   CHECK(std::abs(double(f1.size()) - double(b.size())) < 3 * sigma);
   CHECK(f1.size() < start.size());  // the chaotic zone empties

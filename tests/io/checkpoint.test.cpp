@@ -34,8 +34,7 @@ TEST_CASE("checkpoints round-trip bit for bit, the newest generation wins", "[ch
   for (const auto& [name, a] : want.arrays) {
     CHECK(c->at(name).shape == a.shape);
     REQUIRE(c->at(name).data.size() == a.data.size());
-    for (std::size_t i = 0; i < a.data.size(); ++i)
-      CHECK(std::signbit(c->at(name).data[i]) == std::signbit(a.data[i]));
+    for (std::size_t i = 0; i < a.data.size(); ++i) CHECK(std::signbit(c->at(name).data[i]) == std::signbit(a.data[i]));
     CHECK(c->at(name).data == a.data);
   }
   // The older generation is gone; only gen2 and `current` remain.
@@ -99,7 +98,9 @@ TEST_CASE("a damaged checkpoint is refused: every byte flipped, truncations, ano
     }
     // Every truncation of the file too.
     for (std::size_t n = 0; n < bytes.size(); ++n) {
-      { std::ofstream(f, std::ios::binary | std::ios::trunc) << bytes.substr(0, n); }
+      {
+        std::ofstream(f, std::ios::binary | std::ios::trunc) << bytes.substr(0, n);
+      }
       INFO(f.filename().string() << " truncated to " << n);
       CHECK_THROWS_AS(keeler::read_checkpoint(dir), keeler::file_error);
       ++tried;
@@ -115,7 +116,9 @@ TEST_CASE("a damaged checkpoint is refused: every byte flipped, truncations, ano
     std::ifstream in(gen / "manifest", std::ios::binary);
     manifest.assign(std::istreambuf_iterator<char>(in), {});
   }
-  auto with_manifest = [&](const std::string& m) { std::ofstream(gen / "manifest", std::ios::binary | std::ios::trunc) << m; };
+  auto with_manifest = [&](const std::string& m) {
+    std::ofstream(gen / "manifest", std::ios::binary | std::ios::trunc) << m;
+  };
   with_manifest("keeler checkpoint 2" + manifest.substr(manifest.find('\n')));
   CHECK_THROWS_WITH(keeler::read_checkpoint(dir), Catch::Contains("format version '2', this keeler reads 1"));
   with_manifest(manifest.substr(0, manifest.rfind("end ")) + "ghost 10 0000abcd\nend 3\n");

@@ -70,12 +70,14 @@ TEST_CASE("files that are not what they claim raise file_error", "[npy]") {
   { std::ofstream(bad) << "not a numpy file at all"; }
   CHECK_THROWS_WITH(keeler::read_npy<double>(bad), Catch::Contains("bad magic"));
   keeler::write_npy(temp_path("f.npy"), std::vector<double>{1, 2, 3});
-  CHECK_THROWS_WITH(keeler::read_npy<std::int64_t>(temp_path("f.npy")), Catch::Contains("holds dtype '<f8', expected '<i8'"));
+  CHECK_THROWS_WITH(keeler::read_npy<std::int64_t>(temp_path("f.npy")),
+                    Catch::Contains("holds dtype '<f8', expected '<i8'"));
   // Truncate the data.
   const auto full = temp_path("f.npy"), cut = temp_path("cut.npy");
   std::filesystem::copy_file(full, cut, std::filesystem::copy_options::overwrite_existing);
   std::filesystem::resize_file(cut, std::filesystem::file_size(full) - 4);
-  CHECK_THROWS_WITH(keeler::read_npy<double>(cut), Catch::Contains("the shape promises 3 elements (24 bytes), the file holds 20 bytes"));
+  CHECK_THROWS_WITH(keeler::read_npy<double>(cut),
+                    Catch::Contains("the shape promises 3 elements (24 bytes), the file holds 20 bytes"));
   CHECK_THROWS_AS(keeler::read_npy<double>(temp_path("does_not_exist.npy")), keeler::file_error);
 }
 
@@ -150,17 +152,26 @@ TEST_CASE("hostile .npy files are refused with a file_error, never a crash or a 
   tried += refused(npy_image(1, 0, with_shape("3, 2"), 48), "'(' opening the shape");
   // dtypes, order, keys, terminator, the dict itself.
   for (const char* d : {"<f4", ">f8", "<i8", "|b1", "<c16", "O"})
-    tried += refused(npy_image(1, 0, header_for(std::string("{'descr': '") + d + "', 'fortran_order': False, 'shape': (3, 2), }"), 48),
-                     std::string("holds dtype '") + d + "'");
-  tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': True, 'shape': (3, 2), }"), 48), "Fortran-ordered");
-  tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': Maybe, 'shape': (3, 2), }"), 48), "not True or False");
+    tried += refused(
+        npy_image(1, 0, header_for(std::string("{'descr': '") + d + "', 'fortran_order': False, 'shape': (3, 2), }"),
+                  48),
+        std::string("holds dtype '") + d + "'");
+  tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': True, 'shape': (3, 2), }"), 48),
+                   "Fortran-ordered");
+  tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': Maybe, 'shape': (3, 2), }"), 48),
+                   "not True or False");
   tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'shape': (3, 2), }"), 48), "no 'fortran_order'");
   tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': False, }"), 48), "no 'shape'");
-  tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'descr': '<f8', 'fortran_order': False, 'shape': (3, 2), }"), 48), "repeats 'descr'");
-  tried += refused(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': False, 'shape': (3, 2), 'extra': 1}"), 48), "unknown key 'extra'");
+  tried += refused(
+      npy_image(1, 0, header_for("{'descr': '<f8', 'descr': '<f8', 'fortran_order': False, 'shape': (3, 2), }"), 48),
+      "repeats 'descr'");
+  tried +=
+      refused(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': False, 'shape': (3, 2), 'extra': 1}"), 48),
+              "unknown key 'extra'");
   tried += refused(npy_image(1, 0, header_for("['descr', '<f8']"), 48), "expected '{'");
   tried += refused(npy_image(1, 0, header_for(good_dict + " junk"), 48), "text after its closing");
-  tried += refused(npy_image(1, 0, header_for("{'descr: '<f8', 'fortran_order': False, 'shape': (3, 2)}"), 48), "malformed header");
+  tried += refused(npy_image(1, 0, header_for("{'descr: '<f8', 'fortran_order': False, 'shape': (3, 2)}"), 48),
+                   "malformed header");
   std::string no_newline = header_for(good_dict);
   no_newline.back() = ' ';
   tried += refused(npy_image(1, 0, no_newline, 48), "does not end in a newline");
@@ -189,10 +200,12 @@ TEST_CASE("hostile .npy files are refused with a file_error, never a crash or a 
 TEST_CASE("numpy's own headers are read: version 2.0 and 3.0, scalar shape, no trailing comma", "[npy]") {
   CHECK(keeler::read_npy_bytes<double>(npy_image(2, 0, header_for(good_dict), 48)).data.size() == 6);
   CHECK(keeler::read_npy_bytes<double>(npy_image(3, 0, header_for(good_dict), 48)).data.size() == 6);
-  const auto scalar = keeler::read_npy_bytes<double>(npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': False, 'shape': ()}"), 8));
+  const auto scalar = keeler::read_npy_bytes<double>(
+      npy_image(1, 0, header_for("{'descr': '<f8', 'fortran_order': False, 'shape': ()}"), 8));
   CHECK(scalar.shape.empty());
   CHECK(scalar.data.size() == 1);
-  const auto empty = keeler::read_npy_bytes<double>(npy_image(1, 0, header_for("{\"descr\": \"<f8\", \"shape\": (0, 5), \"fortran_order\": False}"), 0));
+  const auto empty = keeler::read_npy_bytes<double>(
+      npy_image(1, 0, header_for("{\"descr\": \"<f8\", \"shape\": (0, 5), \"fortran_order\": False}"), 0));
   CHECK(empty.shape == std::vector<std::size_t>{0, 5});
   CHECK(empty.data.empty());
 }

@@ -22,8 +22,7 @@
 
 namespace kd = keeler::detail;
 
-TEST_CASE("run_parallel runs each k once: k = 0 on the caller's thread, the others on other threads",
-          "[parallel]") {
+TEST_CASE("run_parallel runs each k once: k = 0 on the caller's thread, the others on other threads", "[parallel]") {
   const auto caller = std::this_thread::get_id();
   for (int round = 0; round < 200; ++round) {
     const std::size_t n = 2 + std::size_t(round % 7);
@@ -36,8 +35,10 @@ TEST_CASE("run_parallel runs each k once: k = 0 on the caller's thread, the othe
     for (std::size_t k = 0; k < n; ++k) {
       INFO("round " << round << ", n = " << n << ", k = " << k);
       REQUIRE(runs[k].load() == 1);
-      if (k == 0) REQUIRE(who[k] == caller);
-      else REQUIRE(who[k] != caller);
+      if (k == 0)
+        REQUIRE(who[k] == caller);
+      else
+        REQUIRE(who[k] != caller);
     }
   }
 }

@@ -17,9 +17,8 @@ TEST_CASE("the exact forced eccentricity tends to Laplace-Lagrange as e_pl -> 0"
   for (double e_pl : {0.005, 0.01, 0.02, 0.04}) {
     const auto r = keeler::exact_forced_eccentricity(a_pl, e_pl, a);
     const double dev = r.e / r.e_laplace_lagrange - 1;
-    INFO("e_pl = " << e_pl << ": exact " << r.e << ", L-L " << r.e_laplace_lagrange
-         << ", relative difference " << dev << " (" << r.quadrature_points << " points, "
-         << r.root_iterations << " root iterations)");
+    INFO("e_pl = " << e_pl << ": exact " << r.e << ", L-L " << r.e_laplace_lagrange << ", relative difference " << dev
+                   << " (" << r.quadrature_points << " points, " << r.root_iterations << " root iterations)");
     // The difference is of relative order e^2: doubling e_pl multiplies it by 4.
     if (prev_dev != 0) CHECK(dev / prev_dev == Approx(4).epsilon(0.05));
     prev_dev = dev;
@@ -41,7 +40,8 @@ TEST_CASE("a Wisdom-Holman orbit started on the exact forced orbit oscillates le
   const auto fo = keeler::exact_forced_eccentricity(a_pl, e_pl, a);
   const auto planet = keeler::state_from_elements(keeler::orbital_elements<>{a_pl, e_pl, 0, 0, 0, 0}, gm_s + gm_p);
   keeler::particle_batch<> tp;
-  tp.push_back(0, keeler::state_from_elements(keeler::orbital_elements<>{a, fo.e_laplace_lagrange, 0, 0, 0, std::numbers::pi}, gm_s));
+  tp.push_back(0, keeler::state_from_elements(
+                      keeler::orbital_elements<>{a, fo.e_laplace_lagrange, 0, 0, 0, std::numbers::pi}, gm_s));
   tp.push_back(1, keeler::state_from_elements(keeler::orbital_elements<>{a, fo.e, 0, 0, 0, std::numbers::pi}, gm_s));
   const double dt = 15000 * keeler::constants::day;
   keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_s, {{gm_p, planet}}), {.dt = dt});
@@ -61,8 +61,9 @@ TEST_CASE("a Wisdom-Holman orbit started on the exact forced orbit oscillates le
                }));
   const double k_mean = k_sum / double(samples);
   INFO("a = 270 au, e_pl = 0.3: L-L " << fo.e_laplace_lagrange << ", exact " << fo.e
-       << ", WH time-averaged e cos(varpi) " << k_mean << "; e range from L-L start " << emin[0]
-       << "-" << emax[0] << ", from exact start " << emin[1] << "-" << emax[1]);
+                                      << ", WH time-averaged e cos(varpi) " << k_mean << "; e range from L-L start "
+                                      << emin[0] << "-" << emax[0] << ", from exact start " << emin[1] << "-"
+                                      << emax[1]);
   CHECK(std::abs(k_mean - fo.e) < 0.2 * std::abs(k_mean - fo.e_laplace_lagrange));
   CHECK(emax[1] - emin[1] < emax[0] - emin[0]);
 }
@@ -71,7 +72,9 @@ TEST_CASE("Table 1 with the exact forced eccentricity", "[forced_orbit]") {
   // The e_pl that gives an exact forced e of 0.11 at 140.7 au, beside the L-L
   // one: the nonlinear correction lowers the forced e for a given e_pl, so it
   // raises e_pl, moving further from the paper's table (docs/secular.md).
-  struct row { double a_pl, e_table; };
+  struct row {
+    double a_pl, e_table;
+  };
   for (const auto& r : {row{120, 0.115}, row{115.5, 0.118}, row{109, 0.123}, row{101.5, 0.130}, row{94, 0.138}}) {
     const double e_ll = keeler::planet_eccentricity_for_forced(r.a_pl, 0.11, 140.7);
     auto miss = [&](double e_pl) { return keeler::exact_forced_eccentricity(r.a_pl, e_pl, 140.7).e - 0.11; };
@@ -79,8 +82,8 @@ TEST_CASE("Table 1 with the exact forced eccentricity", "[forced_orbit]") {
     const auto [lo, hi] = boost::math::tools::toms748_solve(miss, 0.9 * e_ll, 1.1 * e_ll,
                                                             boost::math::tools::eps_tolerance<double>(40), it);
     const double e_exact = 0.5 * (lo + hi);
-    INFO("a_pl = " << r.a_pl << ": e_pl for e_forced(140.7 au) = 0.11: L-L " << e_ll << ", exact "
-         << e_exact << ", table " << r.e_table);
+    INFO("a_pl = " << r.a_pl << ": e_pl for e_forced(140.7 au) = 0.11: L-L " << e_ll << ", exact " << e_exact
+                   << ", table " << r.e_table);
     CHECK(e_exact > e_ll);
     CHECK(e_exact / e_ll - 1 < 0.01);
   }

@@ -54,8 +54,7 @@ TEST_CASE("recurrences between neighbouring j and s", "[laplace]") {
       }
     }
   }
-  INFO("recurrences: worst residual in j " << worst_j << ", in s " << worst_s
-       << " (relative to the largest term)");
+  INFO("recurrences: worst residual in j " << worst_j << ", in s " << worst_s << " (relative to the largest term)");
   CHECK(worst_j < 1e-13);
   CHECK(worst_s < 1e-13);
 }
@@ -69,16 +68,16 @@ TEST_CASE("derivatives: the analytic formula and finite differences", "[laplace]
       const double s = 1.5;
       const double d1 = laplace_coefficient_derivative(s, j, alpha, 1);
       const double jm = laplace_coefficient(s + 1, j == 0 ? 1 : j - 1, alpha);
-      const double formula = s * (jm - 2 * alpha * laplace_coefficient(s + 1, j, alpha) +
-                                  laplace_coefficient(s + 1, j + 1, alpha));
+      const double formula =
+          s * (jm - 2 * alpha * laplace_coefficient(s + 1, j, alpha) + laplace_coefficient(s + 1, j + 1, alpha));
       worst = std::max(worst, rel_err(d1, formula));
       // Second derivative, M&D eq. 6.71: s (D b_{s+1}^(j-1) - 2 alpha D b_{s+1}^(j)
       //   + D b_{s+1}^(j+1) - 2 b_{s+1}^(j)).
       const double d2 = laplace_coefficient_derivative(s, j, alpha, 2);
-      const double f2 = s * (laplace_coefficient_derivative(s + 1, j == 0 ? 1 : j - 1, alpha, 1) -
-                             2 * alpha * laplace_coefficient_derivative(s + 1, j, alpha, 1) +
-                             laplace_coefficient_derivative(s + 1, j + 1, alpha, 1) -
-                             2 * laplace_coefficient(s + 1, j, alpha));
+      const double f2 =
+          s * (laplace_coefficient_derivative(s + 1, j == 0 ? 1 : j - 1, alpha, 1) -
+               2 * alpha * laplace_coefficient_derivative(s + 1, j, alpha, 1) +
+               laplace_coefficient_derivative(s + 1, j + 1, alpha, 1) - 2 * laplace_coefficient(s + 1, j, alpha));
       worst_2 = std::max(worst_2, rel_err(d2, f2));
       // Central difference with h = 1e-5 times the scale on which b varies,
       // min(1 - alpha, alpha / (j + 1)) (b ~ alpha^j near 0, ~ (1 - alpha)^-2s
@@ -88,8 +87,8 @@ TEST_CASE("derivatives: the analytic formula and finite differences", "[laplace]
       worst_fd = std::max(worst_fd, rel_err(fd, d1));
     }
   }
-  INFO("derivatives: first vs M&D 6.70 " << worst << ", second vs 6.71 " << worst_2
-       << ", first vs central difference " << worst_fd);
+  INFO("derivatives: first vs M&D 6.70 " << worst << ", second vs 6.71 " << worst_2 << ", first vs central difference "
+                                         << worst_fd);
   CHECK(worst < 1e-13);
   CHECK(worst_2 < 1e-12);
   CHECK(worst_fd < 1e-8);
@@ -138,8 +137,7 @@ TEST_CASE("the two methods agree where both apply, and alpha -> 1", "[laplace]")
 }
 
 TEST_CASE("invalid Laplace-coefficient input throws naming the value", "[laplace]") {
-  CHECK_THROWS_WITH(laplace_coefficient(1.5, 1, 1.0),
-                    "laplace_coefficient: alpha = 1 must satisfy 0 <= alpha < 1");
+  CHECK_THROWS_WITH(laplace_coefficient(1.5, 1, 1.0), "laplace_coefficient: alpha = 1 must satisfy 0 <= alpha < 1");
   CHECK_THROWS_WITH(laplace_coefficient(-0.5, 1, 0.5), "laplace_coefficient: s = -0.5 must be > 0");
   CHECK_THROWS_WITH(laplace_coefficient(1.5, -1, 0.5), "laplace_coefficient: j = -1 must be >= 0");
   CHECK_THROWS_WITH(laplace_coefficient_derivative(1.5, 1, 0.5, -2),

@@ -23,9 +23,10 @@ constexpr double deg = pi / 180;
 // Omega_J = 100.0381 deg; e_S = 0.0575481, varpi_S = 88.719425 deg,
 // I_S = 2.48795 deg, Omega_S = 113.1334 deg.
 laplace_lagrange<> jupiter_saturn() {
-  return laplace_lagrange<>(
-      1.0, {secular_planet<>{9.54786e-4, 5.202545, 0.0474622, 13.983865 * deg, 1.30667 * deg, 100.0381 * deg, 30.3374 * deg},
-            secular_planet<>{2.85837e-4, 9.554841, 0.0575481, 88.719425 * deg, 2.48795 * deg, 113.1334 * deg, 12.1890 * deg}});
+  return laplace_lagrange<>(1.0, {secular_planet<>{9.54786e-4, 5.202545, 0.0474622, 13.983865 * deg, 1.30667 * deg,
+                                                   100.0381 * deg, 30.3374 * deg},
+                                  secular_planet<>{2.85837e-4, 9.554841, 0.0575481, 88.719425 * deg, 2.48795 * deg,
+                                                   113.1334 * deg, 12.1890 * deg}});
 }
 }  // namespace
 
@@ -35,7 +36,7 @@ TEST_CASE("Jupiter-Saturn: Murray & Dermott's example", "[laplace_lagrange]") {
   std::sort(g.data(), g.data() + g.size());
   std::sort(f.data(), f.data() + f.size());
   INFO("Jupiter-Saturn: g = " << g(0) * arcsec_per_rad << ", " << g(1) * arcsec_per_rad
-       << " arcsec/yr; f = " << f(0) * arcsec_per_rad << ", " << f(1) * arcsec_per_rad);
+                              << " arcsec/yr; f = " << f(0) * arcsec_per_rad << ", " << f(1) * arcsec_per_rad);
   // The Laplace coefficients at alpha = a_J/a_S = 0.544493 that M&D quote for
   // this example: b_{3/2}^(1) = 3.17296, b_{3/2}^(2) = 2.07110.
   const double alpha = 5.202545 / 9.554841;
@@ -128,12 +129,14 @@ TEST_CASE("the paper's planet eccentricities (Table 1)", "[laplace_lagrange]") {
   // Chiang et al. (2009), Table 1: e_pl such that a particle at 140.7 au has
   // e_forced = 0.11 by eq. (ll). Our values come out ~2% higher than the
   // table's for every model (docs/secular.md: not rounding, which is <= 0.4%).
-  struct row { double m, a_pl, e_table; };
+  struct row {
+    double m, a_pl, e_table;
+  };
   const row table[] = {{0.1, 120, 0.115}, {0.3, 115.5, 0.118}, {1, 109, 0.123}, {3, 101.5, 0.130}, {10, 94, 0.138}};
   for (const auto& r : table) {
     const double e_pl = keeler::planet_eccentricity_for_forced(r.a_pl, 0.11, 140.7);
-    INFO("M_pl = " << r.m << " M_J, a_pl = " << r.a_pl << " au: e_pl = " << e_pl << " (table "
-         << r.e_table << ", ratio " << e_pl / r.e_table << ")");
+    INFO("M_pl = " << r.m << " M_J, a_pl = " << r.a_pl << " au: e_pl = " << e_pl << " (table " << r.e_table
+                   << ", ratio " << e_pl / r.e_table << ")");
     CHECK(keeler::forced_eccentricity(r.a_pl, e_pl, 140.7) == Approx(0.11).epsilon(1e-14));
     CHECK(e_pl / r.e_table == Approx(1.02).epsilon(0.006));
   }

@@ -29,8 +29,7 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
 struct draws {
   std::uint64_t base;
   std::uint64_t k = 0;
-  draws(std::uint64_t seed, std::uint64_t index)
-      : base(splitmix64(seed * 0x632be59bd9b4e019ull) ^ splitmix64(index)) {}
+  draws(std::uint64_t seed, std::uint64_t index) : base(splitmix64(seed * 0x632be59bd9b4e019ull) ^ splitmix64(index)) {}
   double u() { return double(splitmix64(base + 0x9e3779b97f4a7c15ull * ++k) >> 11) * 0x1p-53; }
   double u(double a, double b) { return a + (b - a) * u(); }
   double log_u(double lo, double hi) { return std::pow(10.0, u(lo, hi)); }
@@ -64,11 +63,21 @@ inline conic draw_conic(std::uint64_t seed, std::uint64_t index) {
     const int kind = 1 + int(d.u() * 5);
     c.family = kind;
     switch (kind) {
-      case 1: c.e = d.u(0, 0.99); break;
-      case 2: c.e = 1 - d.log_u(-14, -2); break;
-      case 3: c.e = 1; break;
-      case 4: c.e = 1 + d.log_u(-14, -2); break;
-      default: c.e = d.log_u(std::log10(1.01), 4); break;
+      case 1:
+        c.e = d.u(0, 0.99);
+        break;
+      case 2:
+        c.e = 1 - d.log_u(-14, -2);
+        break;
+      case 3:
+        c.e = 1;
+        break;
+      case 4:
+        c.e = 1 + d.log_u(-14, -2);
+        break;
+      default:
+        c.e = d.log_u(std::log10(1.01), 4);
+        break;
     }
     // Orientation: P towards periapsis, Q along the motion there.
     const vec P = d.direction();
@@ -147,7 +156,6 @@ inline double kappa_round_trip(const conic& c, const arc& ar) {
   const bool flyby = alpha <= 0 && ar.r_min < std::min(r0, ar.r_max);  // periapsis on the arc
   return kappa(c, ar) * (flyby ? ar.ratio() : 1.0);
 }
-
 
 /// What one conic's drift did: converged and finite, and each measure in
 /// units of eps times its conditioning (NaN when the drift failed).

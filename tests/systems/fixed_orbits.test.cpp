@@ -66,8 +66,8 @@ TEST_CASE("fixed-orbit table: eccentric planets get more pieces, same accuracy",
       const double rn = k.r.norm();
       worst_r3 = std::max(worst_r3, std::abs(r3 * rn * rn * rn - 1));
     }
-    INFO("fixed-orbit table, e = " << e << ": " << sys.table_segments(0) << " pieces, own check "
-         << sys.table_error(0) << ", vs the elements at time t " << worst << " (1/r^3: " << worst_r3 << ")");
+    INFO("fixed-orbit table, e = " << e << ": " << sys.table_segments(0) << " pieces, own check " << sys.table_error(0)
+                                   << ", vs the elements at time t " << worst << " (1/r^3: " << worst_r3 << ")");
     CHECK(sys.table_error(0) <= keeler::fixed_orbit_planets<>::table_tolerance);
     const double bound = 3e-15 * n * 1000 / ((1 - e) * (1 - e));
     CHECK(worst < bound);

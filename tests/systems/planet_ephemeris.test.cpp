@@ -28,8 +28,9 @@ const double G = keeler::constants::G;
 keeler::nbody_planets<> jupiter_saturn() {
   const double gj = G * keeler::constants::jupiter_mass, gs = G / 3497.898;
   return keeler::nbody_planets<>(
-      G, {{gj, keeler::state_from_elements(keeler::orbital_elements<>{5.2026, 0.0485, 0.0228, 1.75, 4.78, 0.3}, G + gj)},
-          {gs, keeler::state_from_elements(keeler::orbital_elements<>{9.5549, 0.0555, 0.0434, 1.98, 5.92, 2.1}, G + gs)}});
+      G,
+      {{gj, keeler::state_from_elements(keeler::orbital_elements<>{5.2026, 0.0485, 0.0228, 1.75, 4.78, 0.3}, G + gj)},
+       {gs, keeler::state_from_elements(keeler::orbital_elements<>{9.5549, 0.0555, 0.0434, 1.98, 5.92, 2.1}, G + gs)}});
 }
 // The bodies of an ephemeris at t, as nbody_planets (for E and L).
 keeler::nbody_planets<> at(const keeler::planet_ephemeris<>& e, double t) {
@@ -57,7 +58,8 @@ TEST_CASE("ephemeris of one planet: its Kepler orbit", "[planet_ephemeris]") {
     worst = std::max({worst, rel_err(a.position[1], b.position[1]), rel_err(a.velocity[1], b.velocity[1])});
   }
   INFO("one planet, 14 orbits: ephemeris vs Kepler orbit " << worst << "; " << eph.pieces() << " pieces of "
-       << eph.piece_length() << " yr, table error " << eph.table_error());
+                                                           << eph.piece_length() << " yr, table error "
+                                                           << eph.table_error());
   CHECK(worst < 5e-12);
   CHECK(eph.table_error() <= 1e-14);
   CHECK(eph.covers(-3000, 7500));
@@ -70,8 +72,9 @@ TEST_CASE("Jupiter-Saturn ephemeris: table, integration, energy and angular mome
   const keeler::planet_ephemeris<> eph(js, 0.0, span);
   // 1. The table against the integration it was made from, between its
   // nodes (checked while building): <= 1e-13 asked, relative to |r|, |v|.
-  INFO("Jupiter-Saturn over " << span << " yr: " << eph.pieces() << " pieces of " << eph.piece_length()
-       << " yr, " << eph.bytes() / 1e6 << " MB, table error " << eph.table_error() << ", step <= " << eph.max_step() << " yr");
+  INFO("Jupiter-Saturn over " << span << " yr: " << eph.pieces() << " pieces of " << eph.piece_length() << " yr, "
+                              << eph.bytes() / 1e6 << " MB, table error " << eph.table_error()
+                              << ", step <= " << eph.max_step() << " yr");
   CHECK(eph.table_error() <= 1e-13);
   // 2. Against an independent integration to times between the nodes: the
   // same method at half the step (truncation 2^8 smaller), its own steps,
@@ -113,7 +116,7 @@ TEST_CASE("Jupiter-Saturn ephemeris: table, integration, energy and angular mome
     }
     const double envelope = keeler_test::eps<double> * n_j * t * std::sqrt(t / h);
     INFO("t = " << t << " yr: table vs an independent integration at half the step " << worst << " (round-off envelope "
-         << envelope << ")");
+                << envelope << ")");
     CHECK(worst < std::max(10 * envelope, 1e-14));
   }
   // 3. Conservation: E and L of the tabulated bodies over the span.
@@ -155,7 +158,8 @@ TEST_CASE("an ephemeris extended in parts is the ephemeris built at once", "[pla
   CHECK_THROWS_WITH(keeler::planet_ephemeris<>(js, 10.0, 0.0), "planet_ephemeris: t_end = 0 must be >= t_begin");
 }
 
-TEST_CASE("dust around interacting planets: Bulirsch-Stoer on the ephemeris agrees with Wisdom-Holman", "[planet_ephemeris][bulirsch_stoer][wisdom_holman]") {
+TEST_CASE("dust around interacting planets: Bulirsch-Stoer on the ephemeris agrees with Wisdom-Holman",
+          "[planet_ephemeris][bulirsch_stoer][wisdom_holman]") {
   // Kuiper-belt particles at 30-45 au around the Sun with Jupiter and Saturn
   // (real masses and orbits), over 5000 yr. Bulirsch-Stoer (eps 1e-12) on
   // the planets integrated together (nbody_planets -> planet_ephemeris), the
@@ -166,7 +170,8 @@ TEST_CASE("dust around interacting planets: Bulirsch-Stoer on the ephemeris agre
   const auto js = jupiter_saturn();
   keeler::particle_batch<> kb;
   for (int k = 0; k < 6; ++k)
-    kb.push_back(k, keeler::state_from_elements(keeler::orbital_elements<>{30 + 3.0 * k, 0.05, 0.01 * k, 0.3 * k, 1.1 * k, 0.7 * k}, G));
+    kb.push_back(k, keeler::state_from_elements(
+                        keeler::orbital_elements<>{30 + 3.0 * k, 0.05, 0.01 * k, 0.3 * k, 1.1 * k, 0.7 * k}, G));
   const double t_end = 5000;
   auto diff = [](const keeler::particle_batch<>& a, const keeler::particle_batch<>& b) {
     double w = 0;
@@ -190,7 +195,8 @@ TEST_CASE("dust around interacting planets: Bulirsch-Stoer on the ephemeris agre
   };
   const double d20 = wh_diff(p_j / 20), d40 = wh_diff(p_j / 40), dk = diff(kep, ref);
   INFO("30-45 au, 5000 yr: WH vs BS on the ephemeris " << d20 << " at P_J/20, " << d40 << " at P_J/40 (ratio "
-       << d20 / d40 << "); fixed Kepler orbits vs the ephemeris " << dk);
+                                                       << d20 / d40 << "); fixed Kepler orbits vs the ephemeris "
+                                                       << dk);
   CHECK(d20 / d40 == Approx(4).epsilon(0.1));
   CHECK(dk > 10 * d40);
 }
@@ -220,15 +226,16 @@ TEST_CASE("the lanes' planet positions are the field's, bitwise, at any time", "
   std::mt19937_64 rng(17);
   SECTION("fixed orbits: before and after t0, far out, and at whole turns") {
     const double gm_star = anchors::gm_star();
-    keeler::fixed_orbit_planets<> sys(gm_star, {{anchors::gm_planet(), anchors::planet()},
-                                                {0.5 * anchors::gm_planet(), keeler::state_from_elements(
-                                                     keeler::orbital_elements<>{70.0, 0.6, 0.01, 1.0, 2.0, 0.5}, gm_star)}});
+    keeler::fixed_orbit_planets<> sys(
+        gm_star, {{anchors::gm_planet(), anchors::planet()},
+                  {0.5 * anchors::gm_planet(),
+                   keeler::state_from_elements(keeler::orbital_elements<>{70.0, 0.6, 0.01, 1.0, 2.0, 0.5}, gm_star)}});
     std::uniform_real_distribution<double> near(-3000.0, 3000.0), far(-1e8, 1e8);
     std::vector<double> t = {0.0, -0.0, 1e-300, -1e-300};
     const double period = 2 * std::numbers::pi * std::sqrt(109.0 * 109.0 * 109.0 / gm_star);
     for (int k = -5; k <= 5; ++k) t.push_back(k * period);  // whole turns of the first planet, near a piece boundary
     for (int k = 0; k < 400; ++k) t.push_back(near(rng));
-    for (int k = 0; k < 101; ++k) t.push_back(far(rng));    // 516 times: 64 groups of eight and 4 alone
+    for (int k = 0; k < 101; ++k) t.push_back(far(rng));  // 516 times: 64 groups of eight and 4 alone
     check_lanes_against_field(sys, t);
   }
   SECTION("an ephemeris: inside, on the pieces' boundaries, and clamped outside") {

@@ -81,7 +81,6 @@ struct stats {
   }
 };
 
-
 void sweep(std::uint64_t seed, std::uint64_t first, std::uint64_t last, stats& st) {
   constexpr std::size_t block = 256;
   keeler::particle_batch<double> batch;
@@ -139,8 +138,8 @@ void print_conic(const char* what, std::uint64_t seed, const worst& w) {
   const conic c = draw_conic(seed, w.index);
   std::printf("  %-16s %10.3g eps  (conic %llu, %s)\n", what, w.value, (unsigned long long)w.index,
               family_name[c.family]);
-  std::printf("      r = {%a, %a, %a}, v = {%a, %a, %a}, gm = %a, dt = %a\n", c.r.x(), c.r.y(), c.r.z(),
-              c.v.x(), c.v.y(), c.v.z(), c.gm, c.dt);
+  std::printf("      r = {%a, %a, %a}, v = {%a, %a, %a}, gm = %a, dt = %a\n", c.r.x(), c.r.y(), c.r.z(), c.v.x(),
+              c.v.y(), c.v.z(), c.gm, c.dt);
 }
 }  // namespace
 
@@ -163,10 +162,14 @@ int main(int argc, char** argv) {
       }
       return std::uint64_t(x);
     };
-    if (arg == "--count") count = value();
-    else if (arg == "--seed") seed = value();
-    else if (arg == "--first") first = value();
-    else if (arg == "--threads") threads = unsigned(std::max<std::uint64_t>(1, value()));
+    if (arg == "--count")
+      count = value();
+    else if (arg == "--seed")
+      seed = value();
+    else if (arg == "--first")
+      first = value();
+    else if (arg == "--threads")
+      threads = unsigned(std::max<std::uint64_t>(1, value()));
     else {
       std::fprintf(stderr, "kepler_sweep: unknown option %s (--count, --seed, --first, --threads)\n", arg.c_str());
       return 2;
@@ -197,16 +200,16 @@ int main(int argc, char** argv) {
   for (auto i : st.failures) {
     const conic c = draw_conic(seed, i);
     std::printf("  failure: conic %llu (%s) r = {%a, %a, %a}, v = {%a, %a, %a}, gm = %a, dt = %a\n",
-                (unsigned long long)i, family_name[c.family], c.r.x(), c.r.y(), c.r.z(), c.v.x(), c.v.y(),
-                c.v.z(), c.gm, c.dt);
+                (unsigned long long)i, family_name[c.family], c.r.x(), c.r.y(), c.r.z(), c.v.x(), c.v.y(), c.v.z(),
+                c.gm, c.dt);
   }
   std::printf("worst (bound %g eps each):\n", bound);
   print_conic("energy", seed, st.energy);
   print_conic("ang. momentum", seed, st.angular);
   print_conic("forward-back", seed, st.back);
   print_conic("batch-scalar", seed, st.batch);
-  const bool pass = st.failed == 0 && st.energy.value <= bound &&
-                    st.angular.value <= bound && st.back.value <= bound && st.batch.value <= bound;
+  const bool pass = st.failed == 0 && st.energy.value <= bound && st.angular.value <= bound && st.back.value <= bound &&
+                    st.batch.value <= bound;
   std::printf("%s\n", pass ? "PASS" : "FAIL");
   return pass ? 0 : 1;
 }

@@ -124,10 +124,13 @@ T eccentric_from_mean(T M, T e) {
     const T s = sin(E), c = cos(E);
     const T f = (T(1) - e) * E + e * detail::x_minus_sin_x(E) - m;
     if (f == T(0)) break;
-    if (f > T(0)) hi = E; else lo = E;
+    if (f > T(0))
+      hi = E;
+    else
+      lo = E;
     const T f1 = T(1) - e * c, f2 = e * s;
     const T newton = -f / f1;
-    T E_new = E + newton / (T(1) + T(0.5) * newton * f2 / f1);  // Halley
+    T E_new = E + newton / (T(1) + T(0.5) * newton * f2 / f1);    // Halley
     if (!(E_new > lo && E_new < hi)) E_new = T(0.5) * (lo + hi);  // bisection
     const T step = E_new - E;
     E = E_new;
@@ -181,7 +184,10 @@ T hyperbolic_from_mean(T M, T e) {
   for (int it = 0; it < 200; ++it) {
     const T f = (e - T(1)) * H + e * detail::sinh_x_minus_x(H) - m;
     if (f == T(0)) break;
-    if (f > T(0)) hi = H; else lo = H;
+    if (f > T(0))
+      hi = H;
+    else
+      lo = H;
     const T f1 = e * cosh(H) - T(1), f2 = e * sinh(H);
     const T newton = -f / f1;
     T H_new = H + newton / (T(1) + T(0.5) * newton * f2 / f1);

@@ -51,6 +51,5 @@ KEELER_NAMESPACE_BEGIN
 struct version_info {
   int major, minor, patch;
 };
-inline constexpr version_info version{KEELER_VERSION_MAJOR, KEELER_VERSION_MINOR,
-                                      KEELER_VERSION_PATCH};
+inline constexpr version_info version{KEELER_VERSION_MAJOR, KEELER_VERSION_MINOR, KEELER_VERSION_PATCH};
 KEELER_NAMESPACE_END

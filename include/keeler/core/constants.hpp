@@ -35,25 +35,35 @@ namespace constants {
 
 // ---- SI definitions (the inputs) -------------------------------------------
 /// Astronomical unit in metres [IAU2012], exact.
-template <class T> inline constexpr T au_in_m_v = T(149597870700.0L);
+template <class T>
+inline constexpr T au_in_m_v = T(149597870700.0L);
 /// Second per day, exact.
-template <class T> inline constexpr T day_in_s_v = T(86400.0L);
+template <class T>
+inline constexpr T day_in_s_v = T(86400.0L);
 /// Days per Julian year, exact.
-template <class T> inline constexpr T year_in_days_v = T(365.25L);
+template <class T>
+inline constexpr T year_in_days_v = T(365.25L);
 /// Julian year in seconds, exact.
-template <class T> inline constexpr T year_in_s_v = T(365.25L * 86400.0L);
+template <class T>
+inline constexpr T year_in_s_v = T(365.25L * 86400.0L);
 /// GM of the Sun in m^3 s^-2 [DE430] (see the note on G above).
-template <class T> inline constexpr T gm_sun_si_v = T(1.32712440041e20L);
+template <class T>
+inline constexpr T gm_sun_si_v = T(1.32712440041e20L);
 /// GM of Jupiter in m^3 s^-2, nominal [IAU2015].
-template <class T> inline constexpr T gm_jupiter_si_v = T(1.2668653e17L);
+template <class T>
+inline constexpr T gm_jupiter_si_v = T(1.2668653e17L);
 /// Nominal GM of the Sun in m^3 s^-2 [IAU2015], exact; used for mass ratios.
-template <class T> inline constexpr T gm_sun_nominal_si_v = T(1.3271244e20L);
+template <class T>
+inline constexpr T gm_sun_nominal_si_v = T(1.3271244e20L);
 /// Speed of light in m/s [SI], exact.
-template <class T> inline constexpr T c_si_v = T(299792458.0L);
+template <class T>
+inline constexpr T c_si_v = T(299792458.0L);
 /// Nominal solar luminosity in W [IAU2015].
-template <class T> inline constexpr T l_sun_si_v = T(3.828e26L);
+template <class T>
+inline constexpr T l_sun_si_v = T(3.828e26L);
 /// Newtonian constant of gravitation in m^3 kg^-1 s^-2 [CODATA18].
-template <class T> inline constexpr T g_si_v = T(6.67430e-11L);
+template <class T>
+inline constexpr T g_si_v = T(6.67430e-11L);
 
 // ---- keeler units: au, yr, Msun ---------------------------------------------
 /// Gravitational constant in au^3 Msun^-1 yr^-2 (= GM_sun; 39.476926421).
@@ -65,19 +75,21 @@ template <class T>
 inline constexpr T c_v = T(299792458.0L * (365.25L * 86400.0L) / 149597870700.0L);
 /// Jupiter's mass in Msun, GM_J / GM_sun with nominal values [IAU2015]
 /// (1/1047.5655).
-template <class T> inline constexpr T jupiter_mass_v = T(1.2668653e17L / 1.3271244e20L);
+template <class T>
+inline constexpr T jupiter_mass_v = T(1.2668653e17L / 1.3271244e20L);
 /// One day in years.
-template <class T> inline constexpr T day_v = T(1.0L / 365.25L);
+template <class T>
+inline constexpr T day_v = T(1.0L / 365.25L);
 /// Solar mass in kg, GM_sun [DE430] / G [CODATA18].
-template <class T> inline constexpr T sun_mass_in_kg_v = T(1.32712440041e20L / 6.67430e-11L);
+template <class T>
+inline constexpr T sun_mass_in_kg_v = T(1.32712440041e20L / 6.67430e-11L);
 /// Solar luminosity in Msun au^2 yr^-3 (W = kg m^2 s^-3).
 template <class T>
-inline constexpr T l_sun_v = T(3.828e26L / (1.32712440041e20L / 6.67430e-11L) *
-                               (365.25L * 86400.0L) * (365.25L * 86400.0L) *
-                               (365.25L * 86400.0L) /
-                               (149597870700.0L * 149597870700.0L));
+inline constexpr T l_sun_v = T(3.828e26L / (1.32712440041e20L / 6.67430e-11L) * (365.25L * 86400.0L) *
+                               (365.25L * 86400.0L) * (365.25L * 86400.0L) / (149597870700.0L * 149597870700.0L));
 /// One degree in radians (for converting user input; keeler itself uses radians).
-template <class T> inline constexpr T degree_v = std::numbers::pi_v<T> / T(180);
+template <class T>
+inline constexpr T degree_v = std::numbers::pi_v<T> / T(180);
 
 inline constexpr double au_in_m = au_in_m_v<double>;
 inline constexpr double day_in_s = day_in_s_v<double>;

@@ -116,8 +116,7 @@ cartesian_state<T> state_from_elements(const orbital_elements<T>& el, T GM) {
   if (el.e < T(1))
     detail::require(el.a > T(0), where, "a", el.a, "must be > 0 for an ellipse (e < 1)");
   else
-    detail::require(el.a < T(0), where, "a", el.a,
-                    "must be < 0 for a hyperbola (e > 1; a = -GM / (2 energy))");
+    detail::require(el.a < T(0), where, "a", el.a, "must be < 0 for a hyperbola (e > 1; a = -GM / (2 energy))");
   const T p = el.a * (T(1) - el.e) * (T(1) + el.e);  // semi-latus rectum, > 0
   const T cf = cos(el.f);
   const T denom = T(1) + el.e * cf;
@@ -144,8 +143,7 @@ orbital_elements<T> elements_from_state(const vec3<T>& r, const vec3<T>& v, T GM
   detail::check_state(where, r, v);
   const vec3<T> h = r.cross(v);
   const T h2 = h.squaredNorm();
-  detail::require(h2 > T(0), where, "|r x v|", sqrt(h2),
-                  "must be > 0 (radial orbits have no orbital plane)");
+  detail::require(h2 > T(0), where, "|r x v|", sqrt(h2), "must be > 0 (radial orbits have no orbital plane)");
   const T hn = sqrt(h2);
   const T rn = r.norm();
   const vec3<T> e_vec = v.cross(h) / GM - r / rn;

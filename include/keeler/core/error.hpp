@@ -55,8 +55,7 @@ std::string format_value(const T& value) {
 
 /// Throws invalid_input "<where>: <name> = <value> <rule>" unless ok.
 template <class T>
-void require(bool ok, std::string_view where, std::string_view name, const T& value,
-             std::string_view rule) {
+void require(bool ok, std::string_view where, std::string_view name, const T& value, std::string_view rule) {
   if (!ok) {
     std::string msg;
     msg.append(where).append(": ").append(name).append(" = ");

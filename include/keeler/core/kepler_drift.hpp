@@ -117,8 +117,7 @@ inline constexpr int elliptic_rescue_iterations = 3;
 /// inline it whole into the lane loop and keep every intermediate in
 /// registers; cut into calls, it would neither vectorize nor read better.
 template <int Iterations, bool Masks = true, class T>
-[[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz,
-                                                       T gm, T dt, T& inv_r) {
+[[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz, T gm, T dt, T& inv_r) {
   using std::sqrt, std::abs, std::nearbyint;
   constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
   // Divisions and square roots are what a lane's time goes to (docs/
@@ -132,10 +131,10 @@ template <int Iterations, bool Masks = true, class T>
   const T u = x * vx + y * vy + z * vz;
   const T inv_gm = T(1) / gm;
   const T inv_r0 = T(1) / r0;
-  const T rv2 = r0 * v2 * inv_gm;    // r0 v0^2 / GM
-  const T ec_raw = rv2 - T(1);       // e cos E0 = 1 - r0/a
-  const T d1 = T(2) - rv2;           // 1 - ec = r0 / a (> 0.3 for e < 0.7)
-  const T alpha_raw = d1 * inv_r0;   // 1/a
+  const T rv2 = r0 * v2 * inv_gm;   // r0 v0^2 / GM
+  const T ec_raw = rv2 - T(1);      // e cos E0 = 1 - r0/a
+  const T d1 = T(2) - rv2;          // 1 - ec = r0 / a (> 0.3 for e < 0.7)
+  const T alpha_raw = d1 * inv_r0;  // 1/a
   const T sqrt_gm_alpha = sqrt(gm * alpha_raw);
   const T es_raw = u * sqrt_gm_alpha * inv_gm;  // e sin E0 = r0.v0 / sqrt(GM a)
   // Moderate ellipses only: for e > 0.7 the f and g functions of this form
@@ -149,11 +148,10 @@ template <int Iterations, bool Masks = true, class T>
   // and under -ftrapping-math if-conversion may not speculate that
   // arithmetic back out of the branch without AVX-512's masked operations,
   // so with AVX2 the loop did not vectorize at all.)
-  const bool elliptic = (alpha_raw > T(0)) & (gm > T(0)) &
-                        (ec_raw * ec_raw + es_raw * es_raw < T(0.49));
+  const bool elliptic = (alpha_raw > T(0)) & (gm > T(0)) & (ec_raw * ec_raw + es_raw * es_raw < T(0.49));
   const T alpha = alpha_raw, ec = ec_raw, es = es_raw;
-  const T inv_d1 = T(1) / d1;                 // a / r0
-  const T n = alpha * sqrt_gm_alpha;          // mean motion sqrt(GM / a^3)
+  const T inv_d1 = T(1) / d1;         // a / r0
+  const T n = alpha * sqrt_gm_alpha;  // mean motion sqrt(GM / a^3)
   const T dm_raw = n * dt;
   const T dm = dm_raw - two_pi * nearbyint(dm_raw * (T(1) / two_pi));
   // Start from the quartic Taylor model of F about x = 0, divided by
@@ -169,7 +167,8 @@ template <int Iterations, bool Masks = true, class T>
   const T cA = T(0.5) * es * inv_d1, cB = (T(1) / T(6)) * ec * inv_d1, cC = (T(-1) / T(24)) * es * inv_d1;
   const T xs = w * (T(1) + w * (-cA + w * ((T(2) * cA * cA - cB) + w * (T(5) * cA * (cB - cA * cA) - cC))));
   const bool w_small = abs(w) <= T(1.2), xs_near = abs(xs - dm) <= T(1.5);
-  const bool xs_ok = (xs == xs) & w_small & xs_near;  // finite and near  NOLINT(misc-redundant-expression): false for NaN
+  const bool xs_ok =
+      (xs == xs) & w_small & xs_near;  // finite and near  NOLINT(misc-redundant-expression): false for NaN
   T xe = lane_select<Masks>(xs_ok, xs, dm);
   auto sc = polynomial_sincos<Masks>(xe);
   T delta = T(0);
@@ -192,7 +191,8 @@ template <int Iterations, bool Masks = true, class T>
   const T cos_d = T(1) - omc_d;
   const T s1 = sc.s * cos_d + sc.c * sin_d;
   const T c1 = sc.c * cos_d - sc.s * sin_d;
-  const T omc1 = sc.omc * cos_d + omc_d + sc.s * sin_d;  // 1 - cos(x + d) = (1 - cos d) + (1 - cos x) cos d + sin x sin d
+  const T omc1 =
+      sc.omc * cos_d + omc_d + sc.s * sin_d;  // 1 - cos(x + d) = (1 - cos d) + (1 - cos x) cos d + sin x sin d
   const T F = xe - ec * s1 + es * omc1 - dm;
   const T F1 = T(1) - ec * c1 + es * s1;  // = r / a > 0
   const T F2 = ec * s1 + es * c1;
@@ -230,8 +230,7 @@ template <int Iterations, bool Masks = true, class T>
 
 /// The lane kernel without the end's 1/r (the compiler drops its product).
 template <int Iterations, bool Masks = true, class T>
-[[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz,
-                                                       T gm, T dt) {
+[[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz, T gm, T dt) {
   T inv_r;
   return drift_elliptic_lane<Iterations, Masks>(x, y, z, vx, vy, vz, gm, dt, inv_r);
 }
@@ -293,8 +292,8 @@ bool drift_hyperbolic_inbound(vec3<T>& r, vec3<T>& v, T dt, T gm, drift_result& 
   if (!(beta < T(0))) return false;
   const T abs_a = gm / -beta;
   const T sqrt_gma = sqrt(gm * abs_a);
-  const T n = sqrt_gma / (abs_a * abs_a);      // sqrt(GM / |a|^3)
-  const T es0 = r.dot(v) / sqrt_gma;           // e sinh H0
+  const T n = sqrt_gma / (abs_a * abs_a);  // sqrt(GM / |a|^3)
+  const T es0 = r.dot(v) / sqrt_gma;       // e sinh H0
   const T h2 = r.cross(v).squaredNorm();
   const T e = sqrt(T(1) + h2 / (gm * abs_a));  // no cancellation for a hyperbola
   const T e_minus_1 = h2 / (gm * abs_a) / (T(1) + e);
@@ -398,8 +397,7 @@ drift_result drift_universal(vec3<T>& r, vec3<T>& v, T dt, T gm) {
     const T G0 = T(1) - beta * G.g2;
     const T F1 = r0 + eta0 * G.g1 + zeta0 * G.g2;  // = r > 0
     const T F2 = eta0 * G0 + zeta0 * G.g1;
-    const T disc = sqrt(abs((n_lag - T(1)) * (n_lag - T(1)) * F1 * F1 -
-                            n_lag * (n_lag - T(1)) * Fx * F2));
+    const T disc = sqrt(abs((n_lag - T(1)) * (n_lag - T(1)) * F1 * F1 - n_lag * (n_lag - T(1)) * Fx * F2));
     T X_new = X - n_lag * Fx / (F1 + disc);
     if (!(X_new > lo && X_new < hi)) X_new = T(0.5) * (lo + hi);
     const bool tiny = abs(X_new - X) <= T(2) * eps * abs(X_new);
@@ -445,11 +443,11 @@ template <class T>
   // comparisons, GM <= 0 and r = 0 fail its ellipse test), so the checks that
   // name the bad value run only on the way to the universal solver.
   // (Masks = false: plain selects, cheaper in scalar code, the same values.)
-  if (detail::drift_elliptic_lane<detail::elliptic_fast_iterations, false>(r.x(), r.y(), r.z(), v.x(),
-                                                                           v.y(), v.z(), GM, dt))
+  if (detail::drift_elliptic_lane<detail::elliptic_fast_iterations, false>(r.x(), r.y(), r.z(), v.x(), v.y(), v.z(), GM,
+                                                                           dt))
     return {};
-  if (detail::drift_elliptic_lane<detail::elliptic_rescue_iterations, false>(r.x(), r.y(), r.z(), v.x(),
-                                                                             v.y(), v.z(), GM, dt))
+  if (detail::drift_elliptic_lane<detail::elliptic_rescue_iterations, false>(r.x(), r.y(), r.z(), v.x(), v.y(), v.z(),
+                                                                             GM, dt))
     return {};
   detail::check_drift_args("kepler_drift", dt, GM);
   detail::check_state("kepler_drift", r, v);
@@ -512,18 +510,17 @@ using drift_flag = std::uint16_t;
 /// pointers; ok[k] says whether lane k converged (else it is unchanged).
 /// With inv_r3, also inv_r3[k] = 1/r^3 at the end of lane k (where it converged).
 template <int Iterations, std::size_t Lanes, class T, class GmOf>
-void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx,
-                 T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
-                 drift_flag* __restrict ok, T* __restrict inv_r3) {
+void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx, T* __restrict vy,
+                 T* __restrict vz, GmOf gm_of, T dt, drift_flag* __restrict ok, T* __restrict inv_r3) {
   if (inv_r3) {
-KEELER_IVDEP
+    KEELER_IVDEP
     for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes with 1/r^3 (tests/vectorize)
       T ir;
       ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir);
       inv_r3[k] = ir * ir * ir;
     }
   } else {
-KEELER_IVDEP
+    KEELER_IVDEP
     for (std::size_t k = 0; k < Lanes; ++k)  // vectorizes: drift lanes (tests/vectorize)
       ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt);
   }
@@ -552,8 +549,8 @@ T inverse_cube_radius(T x, T y, T z) {
 /// position it ends at (the universal solver's, or the unchanged one of a
 /// failed solve).
 template <class T, class GmOf>
-batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t first,
-                                      std::size_t last, T dt, GmOf gm_of, T* inv_r3 = nullptr) {
+batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t first, std::size_t last, T dt, GmOf gm_of,
+                                      T* inv_r3 = nullptr) {
   const bool cube = inv_r3 != nullptr;
   batch_drift_result out;
   T* px = batch.x();
@@ -578,12 +575,14 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
       check_state("kepler_drift (batch)", r, v);
       res = drift_universal(r, v, dt, gm_of(i));
     } catch (const invalid_input& err) {
-      throw invalid_input(std::string(err.what()) + " (particle index " + std::to_string(i) +
-                          ", id " + std::to_string(batch.id(i)) + ")");
+      throw invalid_input(std::string(err.what()) + " (particle index " + std::to_string(i) + ", id " +
+                          std::to_string(batch.id(i)) + ")");
     }
     ++out.universal;
-    if (!res.ok()) out.failed.push_back(i);  // r and v are unchanged
-    else px[i] = r.x(), py[i] = r.y(), pz[i] = r.z(), pvx[i] = v.x(), pvy[i] = v.y(), pvz[i] = v.z();
+    if (!res.ok())
+      out.failed.push_back(i);  // r and v are unchanged
+    else
+      px[i] = r.x(), py[i] = r.y(), pz[i] = r.z(), pvx[i] = v.x(), pvy[i] = v.y(), pvz[i] = v.z();
     if (cube) inv_r3[i] = inverse_cube_radius(px[i], py[i], pz[i]);
   };
   auto run_rescue = [&] {
@@ -612,16 +611,16 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
   for (std::size_t b = first; b < last; b += drift_block_lanes) {
     const std::size_t m = (last - b < drift_block_lanes) ? last - b : drift_block_lanes;
     if (m == drift_block_lanes) {  // a full block: in place
-      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b,
-                                                               [&](std::size_t k) { return gm_of(b + k); }, dt, ok,
-                                                               cube ? inv_r3 + b : nullptr);
+      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(
+          px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b, [&](std::size_t k) { return gm_of(b + k); }, dt, ok,
+          cube ? inv_r3 + b : nullptr);
     } else {  // the last, partial block: tail blocks in place, the last through a padded local copy
       std::size_t d = 0;
       for (; d + drift_tail_lanes <= m; d += drift_tail_lanes) {
         const std::size_t c = b + d;
-        drift_lanes<elliptic_fast_iterations, drift_tail_lanes>(px + c, py + c, pz + c, pvx + c, pvy + c, pvz + c,
-                                                                [&](std::size_t k) { return gm_of(c + k); }, dt,
-                                                                ok + d, cube ? inv_r3 + c : nullptr);
+        drift_lanes<elliptic_fast_iterations, drift_tail_lanes>(
+            px + c, py + c, pz + c, pvx + c, pvy + c, pvz + c, [&](std::size_t k) { return gm_of(c + k); }, dt, ok + d,
+            cube ? inv_r3 + c : nullptr);
       }
       if (d < m) {
         const std::size_t c = b + d, mt = m - d;
@@ -634,9 +633,9 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
         }
         const T* g = blk.gm;
         alignas(64) T block_inv_r3[drift_tail_lanes];
-        drift_lanes<elliptic_fast_iterations, drift_tail_lanes>(blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz,
-                                                                [g](std::size_t k) { return g[k]; }, dt, ok + d,
-                                                                cube ? block_inv_r3 : nullptr);
+        drift_lanes<elliptic_fast_iterations, drift_tail_lanes>(
+            blk.x, blk.y, blk.z, blk.vx, blk.vy, blk.vz, [g](std::size_t k) { return g[k]; }, dt, ok + d,
+            cube ? block_inv_r3 : nullptr);
         for (std::size_t k = 0; k < mt; ++k) {
           px[c + k] = blk.x[k], py[c + k] = blk.y[k], pz[c + k] = blk.z[k];
           pvx[c + k] = blk.vx[k], pvy[c + k] = blk.vy[k], pvz[c + k] = blk.vz[k];
@@ -673,8 +672,7 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
 /// left unchanged and listed in the result. Throws invalid_input (naming the
 /// particle's index and id) for a non-finite state.
 template <class T>
-batch_drift_result kepler_drift(particle_batch<T>& batch, std::size_t first, std::size_t last,
-                                T dt, T GM) {
+batch_drift_result kepler_drift(particle_batch<T>& batch, std::size_t first, std::size_t last, T dt, T GM) {
   detail::check_drift_args("kepler_drift (batch)", dt, GM);
   detail::require(first <= last && last <= batch.size(), "kepler_drift (batch)", "last", last,
                   "must satisfy first <= last <= batch.size()");
@@ -692,11 +690,9 @@ batch_drift_result kepler_drift(particle_batch<T>& batch, T dt, T GM) {
 template <class T>
 batch_drift_result kepler_drift(particle_batch<T>& batch, T dt, std::span<const T> gm) {
   detail::require_finite("kepler_drift (batch)", "dt", dt);
-  detail::require(gm.size() == batch.size(), "kepler_drift (batch)", "gm.size()", gm.size(),
-                  "must equal batch.size()");
+  detail::require(gm.size() == batch.size(), "kepler_drift (batch)", "gm.size()", gm.size(), "must equal batch.size()");
   const T* g = gm.data();
-  return detail::kepler_drift_range(batch, 0, batch.size(), dt,
-                                    [g](std::size_t i) { return g[i]; });
+  return detail::kepler_drift_range(batch, 0, batch.size(), dt, [g](std::size_t i) { return g[i]; });
 }
 
 KEELER_NAMESPACE_END

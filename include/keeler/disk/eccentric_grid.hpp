@@ -29,8 +29,7 @@ class eccentric_grid {
       : e_(e_grid), varpi_(varpi_grid), a_min_(a_min), da_(da) {
     constexpr const char* where = "eccentric_grid";
     detail::require_finite(where, "e_grid", e_grid);
-    detail::require(e_grid >= T(0) && e_grid < T(1), where, "e_grid", e_grid,
-                    "must satisfy 0 <= e_grid < 1");
+    detail::require(e_grid >= T(0) && e_grid < T(1), where, "e_grid", e_grid, "must satisfy 0 <= e_grid < 1");
     detail::require_finite(where, "varpi_grid", varpi_grid);
     detail::require(a_min >= T(0), where, "a_min", a_min, "must be >= 0");
     detail::require(da > T(0), where, "da", da, "must be > 0");

@@ -50,7 +50,7 @@ struct optical_depth_weights {
   std::vector<T> factor;  ///< per profile (the beta = 0 profile's: tail_factor)
   std::size_t tail = 0;   ///< the profile of the small-grain term
   T tail_factor = T(0);
-  bool tail_is_extra = false;  ///< no beta = 0 profile: the reference stands in, as one more term
+  bool tail_is_extra = false;        ///< no beta = 0 profile: the reference stands in, as one more term
   std::vector<std::size_t> nonzero;  ///< the nonzero-beta profiles by increasing beta
 };
 
@@ -63,8 +63,7 @@ optical_depth_weights<T> weights_of(const std::vector<beta_profile<T>>& profiles
   const beta_profile<T>* zero = nullptr;
   std::vector<const beta_profile<T>*> nonzero;
   for (const auto& p : profiles) {
-    detail::require(p.density.size() == n, where, "profile size", p.density.size(),
-                    "must be the same for every beta");
+    detail::require(p.density.size() == n, where, "profile size", p.density.size(), "must be the same for every beta");
     detail::require(p.beta >= T(0) && p.beta < T(1), where, "beta", p.beta, "must satisfy 0 <= beta < 1");
     if (p.beta == T(0)) {
       detail::require(zero == nullptr, where, "beta", p.beta, "appears twice");
@@ -144,9 +143,9 @@ std::vector<std::vector<T>> optical_depth_terms(const std::vector<beta_profile<T
 template <class T = double>
 struct profile_measures {
   T peak = T(0);
-  T a_peak = T(0);   ///< centre of the peak bin
-  T a_half = T(0);   ///< smallest a with tau = peak / 2 (interpolated)
-  T delta = T(0);    ///< (a_peak - a_half) / a_half
+  T a_peak = T(0);  ///< centre of the peak bin
+  T a_half = T(0);  ///< smallest a with tau = peak / 2 (interpolated)
+  T delta = T(0);   ///< (a_peak - a_half) / a_half
   std::size_t peak_bin = 0;
 };
 
@@ -175,10 +174,8 @@ profile_measures<T> measure_profile(const eccentric_grid<T>& grid, const std::ve
 /// The K05 model profile at the grid's bin centres: a^slope between a_inner
 /// and a_outer, zero outside, normalized to a maximum of 1.
 template <class T>
-std::vector<T> k05_profile(const eccentric_grid<T>& grid, T a_inner = T(133), T a_outer = T(158),
-                           T slope = T(-8.5)) {
-  detail::require(a_outer > a_inner && a_inner > T(0), "k05_profile", "a_outer", a_outer,
-                  "must exceed a_inner > 0");
+std::vector<T> k05_profile(const eccentric_grid<T>& grid, T a_inner = T(133), T a_outer = T(158), T slope = T(-8.5)) {
+  detail::require(a_outer > a_inner && a_inner > T(0), "k05_profile", "a_outer", a_outer, "must exceed a_inner > 0");
   std::vector<T> out(grid.size(), T(0));
   T top = T(0);
   for (std::size_t i = 0; i < out.size(); ++i) {

@@ -46,10 +46,9 @@ namespace detail {
 /// vectorizes): weight by Simpson's rule, position at the middle true
 /// anomaly, and the grid bin (-1 outside).
 template <class T>
-void wire_segments_kernel(std::size_t n, const T* __restrict cm, const T* __restrict sm,
-                          const T* __restrict gb, T e, T p, T c, T px, T py, T qx, T qy, T ge,
-                          T gc, T gs, T ginv, T a0, T inv_da, T nb, T* __restrict xs,
-                          T* __restrict ys, T* __restrict ws, std::int32_t* __restrict bins) {
+void wire_segments_kernel(std::size_t n, const T* __restrict cm, const T* __restrict sm, const T* __restrict gb, T e,
+                          T p, T c, T px, T py, T qx, T qy, T ge, T gc, T gs, T ginv, T a0, T inv_da, T nb,
+                          T* __restrict xs, T* __restrict ys, T* __restrict ws, std::int32_t* __restrict bins) {
   for (std::size_t k = 0; k < n; ++k) {
     const T d = T(1) / (T(1) + e * cm[k]);
     ws[k] = c * (gb[k] + T(4) * d * d + gb[k + 1]);
@@ -75,8 +74,7 @@ struct wire {
 template <class T = double>
 class wire_binner {
  public:
-  explicit wire_binner(eccentric_grid<T> grid, std::size_t segments = 1000)
-      : grid_(std::move(grid)), n_(segments) {
+  explicit wire_binner(eccentric_grid<T> grid, std::size_t segments = 1000) : grid_(std::move(grid)), n_(segments) {
     detail::require(segments >= 4, "wire_binner", "segments", segments, "must be >= 4");
     constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
     cos_b_.resize(n_ + 1);
@@ -110,8 +108,10 @@ class wire_binner {
     const T* __restrict w = w_.data();
     const std::int32_t* __restrict bin = bin_.data();
     for (std::size_t k = 0; k < n_; ++k) {
-      if (bin[k] >= 0) sums_[std::size_t(bin[k])] += weight * w[k];
-      else outside_ += weight * w[k];
+      if (bin[k] >= 0)
+        sums_[std::size_t(bin[k])] += weight * w[k];
+      else
+        outside_ += weight * w[k];
     }
     ++bound_;
     return true;
@@ -163,10 +163,10 @@ class wire_binner {
       const T d = T(1) / (T(1) + e * cos_b_[k]);
       g_b_[k] = d * d;
     }
-    detail::wire_segments_kernel(n_, cos_m_.data(), sin_m_.data(), g_b_.data(), e, p, c, px, py, qx,
-                                 qy, grid_.eccentricity(), grid_.cos_varpi(), grid_.sin_varpi(),
-                                 grid_.inv_one_minus_e2(), grid_.a_min(), T(1) / grid_.da(),
-                                 T(grid_.size()), x_.data(), y_.data(), w_.data(), bin_.data());
+    detail::wire_segments_kernel(n_, cos_m_.data(), sin_m_.data(), g_b_.data(), e, p, c, px, py, qx, qy,
+                                 grid_.eccentricity(), grid_.cos_varpi(), grid_.sin_varpi(), grid_.inv_one_minus_e2(),
+                                 grid_.a_min(), T(1) / grid_.da(), T(grid_.size()), x_.data(), y_.data(), w_.data(),
+                                 bin_.data());
   }
 
   eccentric_grid<T> grid_;
@@ -201,10 +201,8 @@ std::vector<beta_profile<T>> beta_profiles(const eccentric_grid<T>& grid, const 
 /// avoided as too noisy): counts per annulus / area / number of particles,
 /// so that it is comparable with wire_binner::surface_density() / orbits.
 template <class T>
-std::vector<T> snapshot_surface_density(const eccentric_grid<T>& grid, std::span<const T> x,
-                                        std::span<const T> y) {
-  detail::require(x.size() == y.size(), "snapshot_surface_density", "y.size()", y.size(),
-                  "must equal x.size()");
+std::vector<T> snapshot_surface_density(const eccentric_grid<T>& grid, std::span<const T> x, std::span<const T> y) {
+  detail::require(x.size() == y.size(), "snapshot_surface_density", "y.size()", y.size(), "must equal x.size()");
   std::vector<T> out(grid.size(), T(0));
   for (std::size_t i = 0; i < x.size(); ++i) {
     const long b = grid.bin(x[i], y[i]);

@@ -64,8 +64,7 @@ KEELER_NAMESPACE_BEGIN
 template <class F, class T = double>
 concept force_policy =
     std::copy_constructible<F> &&
-    requires(const F& f, const body_field<T>& field, const particle_view<T>& p,
-             const acceleration_view<T>& a) {
+    requires(const F& f, const body_field<T>& field, const particle_view<T>& p, const acceleration_view<T>& a) {
       typename std::bool_constant<F::velocity_dependent>;
       { f.add_acceleration(field, p, a) } -> std::same_as<void>;
     };
@@ -107,8 +106,7 @@ struct force_sum {
   static constexpr bool system_gravity = (system_gravity_v<Forces> || ...);
 
   template <class T>
-  void add_acceleration(const body_field<T>& field, const particle_view<T>& p,
-                        const acceleration_view<T>& a) const {
+  void add_acceleration(const body_field<T>& field, const particle_view<T>& p, const acceleration_view<T>& a) const {
     std::apply([&](const auto&... f) { (f.add_acceleration(field, p, a), ...); }, terms);
   }
 
@@ -172,8 +170,7 @@ struct midpoint_kick {
   static constexpr bool midpoint_kick_accepted = true;
 
   template <class T>
-  void add_acceleration(const body_field<T>& field, const particle_view<T>& p,
-                        const acceleration_view<T>& a) const {
+  void add_acceleration(const body_field<T>& field, const particle_view<T>& p, const acceleration_view<T>& a) const {
     force.add_acceleration(field, p, a);
   }
   template <class T>
@@ -245,8 +242,8 @@ void check_particles_for(const particle_batch<T>& b, const char* where) {
     }
     if constexpr (!uses_beta_v<F>) {
       if (b.beta()[i] != T(0))
-        throw invalid_input(std::string(where) + ": particle id " + std::to_string(b.id(i)) + " has beta = " +
-                            format_value(b.beta()[i]) +
+        throw invalid_input(std::string(where) + ": particle id " + std::to_string(b.id(i)) +
+                            " has beta = " + format_value(b.beta()[i]) +
                             ", but the force policy reads no beta (add keeler::radiation_force, or set beta = 0)");
     }
   }

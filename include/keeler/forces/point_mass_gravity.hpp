@@ -125,11 +125,21 @@ void point_mass_group(std::size_t k, std::size_t n, const T* x, const T* y, cons
                       const T (&bx)[4], const T (&by)[4], const T (&bz)[4], const T (&gm)[4], Central central, T cx,
                       T cy, T cz) {
   switch (k) {
-    case 0: point_mass_pass<0, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
-    case 1: point_mass_pass<1, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
-    case 2: point_mass_pass<2, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
-    case 3: point_mass_pass<3, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
-    default: point_mass_pass<4, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz); break;
+    case 0:
+      point_mass_pass<0, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+      break;
+    case 1:
+      point_mass_pass<1, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+      break;
+    case 2:
+      point_mass_pass<2, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+      break;
+    case 3:
+      point_mass_pass<3, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+      break;
+    default:
+      point_mass_pass<4, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+      break;
   }
 }
 
@@ -163,9 +173,8 @@ void lane_planet(T gm, const T* __restrict x, const T* __restrict y, const T* __
 /// bodies with GM = 0 skipped), plus the central term and the constant c,
 /// added to the n particles' accelerations (written, if assign).
 template <class T, class Central>
-void add_field_gravity(const body_field<T>& field, std::size_t first, std::size_t n, const T* x,
-                       const T* y, const T* z, T* ax, T* ay, T* az, const Central& central,
-                       const vec3<T>& c, bool assign) {
+void add_field_gravity(const body_field<T>& field, std::size_t first, std::size_t n, const T* x, const T* y, const T* z,
+                       T* ax, T* ay, T* az, const Central& central, const vec3<T>& c, bool assign) {
   std::size_t b = first;
   bool extras = true;  // the central and constant terms ride with the first group
   do {
@@ -178,8 +187,10 @@ void add_field_gravity(const body_field<T>& field, std::size_t first, std::size_
     }
     if (k == 0 && !extras) break;
     if (extras) {
-      if (assign) point_mass_group<true>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, central, c.x(), c.y(), c.z());
-      else point_mass_group<false>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, central, c.x(), c.y(), c.z());
+      if (assign)
+        point_mass_group<true>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, central, c.x(), c.y(), c.z());
+      else
+        point_mass_group<false>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, central, c.x(), c.y(), c.z());
     } else {
       point_mass_group<false>(k, n, x, y, z, ax, ay, az, bx, by, bz, gm, no_central{}, T(0), T(0), T(0));
     }
@@ -201,8 +212,7 @@ struct point_mass_gravity {
   static constexpr bool system_gravity = true;
 
   template <class T>
-  void add_acceleration(const body_field<T>& field, const particle_view<T>& p,
-                        const acceleration_view<T>& a) const {
+  void add_acceleration(const body_field<T>& field, const particle_view<T>& p, const acceleration_view<T>& a) const {
     detail::add_field_gravity(field, 0, p.n, p.x, p.y, p.z, a.ax, a.ay, a.az,
                               detail::shared_central<T>{field.kepler_gm}, field.frame_acceleration, false);
   }

@@ -29,11 +29,10 @@ KEELER_NAMESPACE_BEGIN
 
 namespace detail {
 template <class T>
-void add_radiation(std::size_t n, const T* __restrict x, const T* __restrict y,
-                   const T* __restrict z, const T* __restrict vx, const T* __restrict vy,
-                   const T* __restrict vz, const T* __restrict beta, T* __restrict ax,
-                   T* __restrict ay, T* __restrict az, T sx, T sy, T sz, T svx, T svy, T svz,
-                   T gm, T inv_c) {
+void add_radiation(std::size_t n, const T* __restrict x, const T* __restrict y, const T* __restrict z,
+                   const T* __restrict vx, const T* __restrict vy, const T* __restrict vz, const T* __restrict beta,
+                   T* __restrict ax, T* __restrict ay, T* __restrict az, T sx, T sy, T sz, T svx, T svy, T svz, T gm,
+                   T inv_c) {
   for (std::size_t i = 0; i < n; ++i) {
     const T dx = x[i] - sx, dy = y[i] - sy, dz = z[i] - sz;
     const T ux = vx[i] - svx, uy = vy[i] - svy, uz = vz[i] - svz;
@@ -66,13 +65,11 @@ struct radiation_force {
   static constexpr bool uses_beta = true;
   bool pr_drag = true;
 
-  void add_acceleration(const body_field<T>& field, const particle_view<T>& p,
-                        const acceleration_view<T>& a) const {
+  void add_acceleration(const body_field<T>& field, const particle_view<T>& p, const acceleration_view<T>& a) const {
     const vec3<T>& s = field.position[0];
     const vec3<T>& sv = field.velocity[0];
-    detail::add_radiation(p.n, p.x, p.y, p.z, p.vx, p.vy, p.vz, p.beta, a.ax, a.ay, a.az, s.x(), s.y(),
-                          s.z(), sv.x(), sv.y(), sv.z(), field.gm[0],
-                          pr_drag ? T(1) / constants::c_v<T> : T(0));
+    detail::add_radiation(p.n, p.x, p.y, p.z, p.vx, p.vy, p.vz, p.beta, a.ax, a.ay, a.az, s.x(), s.y(), s.z(), sv.x(),
+                          sv.y(), sv.z(), field.gm[0], pr_drag ? T(1) / constants::c_v<T> : T(0));
   }
 
   void add_central_fraction(const particle_view<T>& p, T* phi) const {

@@ -73,8 +73,8 @@ KEELER_NAMESPACE_BEGIN
 /// Options of the Bulirsch-Stoer integrator (designated initializers: {.eps_rel = 1e-10}).
 template <class T = double>
 struct bulirsch_stoer_options {
-  T eps_rel = T(1e-8);                  ///< relative accuracy per step
-  T eps_abs = T(1e-16);                 ///< absolute floor (au, au/yr)
+  T eps_rel = T(1e-8);   ///< relative accuracy per step
+  T eps_abs = T(1e-16);  ///< absolute floor (au, au/yr)
   unsigned threads = 1;
   int max_columns = 5;                  ///< extrapolation columns (order up to 2 max_columns)
   std::uint64_t max_steps = 100000000;  ///< per particle
@@ -109,8 +109,8 @@ class bulirsch_stoer
   using driver = integrator_driver<bulirsch_stoer_options<typename System::scalar_type>, System, Force, Removal>;
 
  public:
-  using typename driver::scalar_type;
   using typename driver::options_type;
+  using typename driver::scalar_type;
   using stats_type = bulirsch_stoer_stats;
   static constexpr integrator_kind kind = integrator_kind::bulirsch_stoer;
   /// system() stays as it was given: nbody_planets are tabulated from it.
@@ -150,8 +150,8 @@ class bulirsch_stoer
     detail::require(options.eps_rel > T(0), where, "eps_rel", options.eps_rel, "must be > 0");
     detail::require(options.eps_abs >= T(0), where, "eps_abs", options.eps_abs, "must be >= 0");
     detail::check_threads(where, options.threads);
-    detail::require(options.max_columns >= 3 && options.max_columns <= bs_parts::max_columns, where,
-                    "max_columns", options.max_columns, "must be in [3, 12]");
+    detail::require(options.max_columns >= 3 && options.max_columns <= bs_parts::max_columns, where, "max_columns",
+                    options.max_columns, "must be in [3, 12]");
     control_.last = options.max_columns - 1;
     star_.position = {vec3<T>::Zero()};
     star_.velocity = {vec3<T>::Zero()};
@@ -169,8 +169,8 @@ class bulirsch_stoer
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
   /// its kind, tolerances, columns, the masses.
   std::vector<double> fingerprint() const {
-    return this->fingerprint_of(kind, {double(opt_.eps_rel), double(opt_.eps_abs), double(opt_.max_columns),
-                                       tabulate ? 1.0 : 0.0});
+    return this->fingerprint_of(
+        kind, {double(opt_.eps_rel), double(opt_.eps_abs), double(opt_.max_columns), tabulate ? 1.0 : 0.0});
   }
 
   /// Advances every particle of the batch (heliocentric) from t0 to t1 in
@@ -229,8 +229,10 @@ class bulirsch_stoer
   // extended here, before any thread reads it).
   const ephemeris_type& ephemeris_for(T t0, T t1) {
     if constexpr (tabulate) {
-      if (!table_) table_.emplace(system_, std::min(t0, t1), std::max(t0, t1), opt_.ephemeris);
-      else if (!table_->covers(t0, t1)) table_->extend(t0, t1);
+      if (!table_)
+        table_.emplace(system_, std::min(t0, t1), std::max(t0, t1), opt_.ephemeris);
+      else if (!table_->covers(t0, t1))
+        table_->extend(t0, t1);
       return *table_;
     } else {
       detail::require(system_.covers(t0, t1), "bulirsch_stoer::integrate", "t1", t1,
@@ -322,7 +324,7 @@ struct bulirsch_stoer<System, Force, Removal>::run {
     bool live = false;
     std::size_t index = 0;  // into the batch
     bs_parts::control<T> ctl;
-    bool clipped = false;   // this step ends at the lane's target
+    bool clipped = false;  // this step ends at the lane's target
     std::uint64_t steps = 0;
     std::size_t next_obs = 0;
     bool ghost = false;
@@ -480,10 +482,10 @@ struct bulirsch_stoer<System, Force, Removal>::run {
           eph.field_at(t[l], ws.field);
           removal_cause cause = removal_cause::none;
           std::int32_t body = -1;
-          bs.removal_.flag(ws.field.view(t[l]),
-                           particle_view<T>{&y.c[0][l], &y.c[1][l], &y.c[2][l], &y.c[3][l], &y.c[4][l],
-                                            &y.c[5][l], &beta[l], 1},
-                           &cause, &body);
+          bs.removal_.flag(
+              ws.field.view(t[l]),
+              particle_view<T>{&y.c[0][l], &y.c[1][l], &y.c[2][l], &y.c[3][l], &y.c[4][l], &y.c[5][l], &beta[l], 1},
+              &cause, &body);
           if (cause != removal_cause::none) {
             particle_result& r = res[s.index];
             r.cause = cause, r.body = body, r.t = t[l];

@@ -111,8 +111,8 @@ struct midpoint_work {
 /// (t, y) with y' = f0 at the start; rhs(times, state, derivative) is called
 /// n - 1 times. Returns the increment z_n - y (one of w.za, w.zb).
 template <std::size_t W, class T, class Rhs>
-const lane6<T, W>& modified_midpoint(const T* t, const T* H, int n, const lane6<T, W>& y,
-                                     const lane6<T, W>& f0, Rhs&& rhs, midpoint_work<T, W>& w) {
+const lane6<T, W>& modified_midpoint(const T* t, const T* H, int n, const lane6<T, W>& y, const lane6<T, W>& f0,
+                                     Rhs&& rhs, midpoint_work<T, W>& w) {
   alignas(64) T h[W], h2[W], tm[W];
   for (std::size_t l = 0; l < W; ++l) h[l] = H[l] / T(n), h2[l] = T(2) * h[l];
   lane6<T, W>* pa = &w.za;
@@ -147,8 +147,8 @@ void extrapolate(int j, const sequence<T>& seq, std::array<lane6<T, W>, Rows>& c
 /// The error norm of the tableau's last two entries hi, lo (increments)
 /// against the step's start y0 (see the header), per lane.
 template <std::size_t W, class T>
-void error_norm(T eps_rel, T eps_abs, const T* __restrict y0, const T* __restrict hi,
-                const T* __restrict lo, T* __restrict err) {
+void error_norm(T eps_rel, T eps_abs, const T* __restrict y0, const T* __restrict hi, const T* __restrict lo,
+                T* __restrict err) {
   for (std::size_t l = 0; l < W; ++l) {
     T n[4];
     for (std::size_t v = 0; v < 2; ++v) {
@@ -226,7 +226,8 @@ struct step_controller {
     const T h_down = ja >= 1 ? proposed_step(c, ja - 1, H) : h_here;
     const T w_down = ja >= 1 ? work_per_time(ja - 1, h_down) : w_here;
     int knew = ja;
-    if (ja >= 2 && w_down < T(0.8) * w_here) knew = ja - 1;
+    if (ja >= 2 && w_down < T(0.8) * w_here)
+      knew = ja - 1;
     else if (ja + 1 <= last && ja >= 1 && w_here < T(0.9) * w_down)
       knew = ja + 1;
     const T next = knew > ja ? h_here * work_of(ja + 1) / work_of(ja) : knew < ja ? h_down : h_here;

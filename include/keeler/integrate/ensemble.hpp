@@ -53,20 +53,20 @@ KEELER_NAMESPACE_BEGIN
 /// What a checkpointed run reports after each committed chunk.
 template <class T = double>
 struct chunk_report {
-  std::uint64_t chunks_done = 0;   ///< of the whole run, including chunks read from the checkpoint
+  std::uint64_t chunks_done = 0;  ///< of the whole run, including chunks read from the checkpoint
   std::uint64_t chunks_total = 0;
-  T t = T(0);                      ///< the time reached
-  std::size_t particles = 0;       ///< left at t
-  double seconds = 0;              ///< wall time of this call so far
-  double seconds_left = 0;         ///< estimate: this call's mean time per chunk times the chunks left
+  T t = T(0);                 ///< the time reached
+  std::size_t particles = 0;  ///< left at t
+  double seconds = 0;         ///< wall time of this call so far
+  double seconds_left = 0;    ///< estimate: this call's mean time per chunk times the chunks left
 };
 
 /// Where and how a checkpointed run keeps its work.
 template <class T = double>
 struct checkpoint_plan {
-  std::filesystem::path dir{};       ///< the checkpoint directory (created)
-  T chunk = T(0);                    ///< years per chunk, > 0
-  std::vector<double> fingerprint{}; ///< the caller's part of the run's fingerprint
+  std::filesystem::path dir{};                                       ///< the checkpoint directory (created)
+  T chunk = T(0);                                                    ///< years per chunk, > 0
+  std::vector<double> fingerprint{};                                 ///< the caller's part of the run's fingerprint
   std::size_t max_chunks = std::numeric_limits<std::size_t>::max();  ///< chunks this call may compute
   /// Called after each chunk is committed to the disk (progress, an ETA);
   /// empty: nothing is called.
@@ -89,16 +89,15 @@ inline npy_array<double> removal_rows(const std::vector<removal_record<double>>&
   npy_array<double> a;
   a.shape = {rs.size(), 11};
   for (const auto& r : rs)
-    for (double v : {double(r.id), r.t, double(int(r.cause)), double(r.body), r.heliocentric.r.x(),
-                     r.heliocentric.r.y(), r.heliocentric.r.z(), r.heliocentric.v.x(), r.heliocentric.v.y(),
-                     r.heliocentric.v.z(), r.beta})
+    for (double v :
+         {double(r.id), r.t, double(int(r.cause)), double(r.body), r.heliocentric.r.x(), r.heliocentric.r.y(),
+          r.heliocentric.r.z(), r.heliocentric.v.x(), r.heliocentric.v.y(), r.heliocentric.v.z(), r.beta})
       a.data.push_back(v);
   return a;
 }
 
 inline std::vector<removal_record<double>> removals_from_rows(const npy_array<double>& a) {
-  if (a.shape.size() != 2 || a.shape[1] != 11)
-    throw file_error("checkpoint: removals must have shape (n, 11)");
+  if (a.shape.size() != 2 || a.shape[1] != 11) throw file_error("checkpoint: removals must have shape (n, 11)");
   std::vector<removal_record<double>> out;
   for (std::size_t i = 0; i < a.shape[0]; ++i) {
     const double* r = &a.data[i * 11];

@@ -38,20 +38,18 @@ KEELER_NAMESPACE_BEGIN
 enum class integrator_kind : int { wisdom_holman = 1, bulirsch_stoer = 2 };
 
 template <class I>
-concept integrator =
-    requires(I& i, particle_batch<typename I::scalar_type>& b, typename I::scalar_type t) {
-      typename I::scalar_type;
-      typename I::system_type;
-      typename I::options_type;
-      typename I::stats_type;
-      { I::kind } -> std::convertible_to<integrator_kind>;
-      { I::carries_planets } -> std::convertible_to<bool>;
-      { i.integrate(b, t, t) } -> std::same_as<typename I::stats_type>;
-      { i.integrate(b, t, t, no_observer{}) } -> std::same_as<typename I::stats_type>;
-      { i.removals() } -> std::convertible_to<const std::vector<removal_record<typename I::scalar_type>>&>;
-      { i.system() } -> std::convertible_to<const typename I::system_type&>;
-      { i.fingerprint() } -> std::same_as<std::vector<double>>;
-    } &&
-    (!I::carries_planets || requires(I& i, typename I::system_type s) { i.reset_system(std::move(s)); });
+concept integrator = requires(I& i, particle_batch<typename I::scalar_type>& b, typename I::scalar_type t) {
+  typename I::scalar_type;
+  typename I::system_type;
+  typename I::options_type;
+  typename I::stats_type;
+  { I::kind } -> std::convertible_to<integrator_kind>;
+  { I::carries_planets } -> std::convertible_to<bool>;
+  { i.integrate(b, t, t) } -> std::same_as<typename I::stats_type>;
+  { i.integrate(b, t, t, no_observer{}) } -> std::same_as<typename I::stats_type>;
+  { i.removals() } -> std::convertible_to<const std::vector<removal_record<typename I::scalar_type>>&>;
+  { i.system() } -> std::convertible_to<const typename I::system_type&>;
+  { i.fingerprint() } -> std::same_as<std::vector<double>>;
+} && (!I::carries_planets || requires(I& i, typename I::system_type s) { i.reset_system(std::move(s)); });
 
 KEELER_NAMESPACE_END

@@ -74,9 +74,8 @@ struct observer_every {
     std::vector<T> out;
     const T span = std::abs(t1 - t0), dir = t1 >= t0 ? T(1) : T(-1);
     const auto n = static_cast<std::size_t>(std::floor(span / interval * (T(1) + T(1e-12))));
-    for (std::size_t k = 0; k <= n; ++k) out.push_back(k == n && std::abs(T(k) * interval - span) <= T(1e-12) * span
-                                                           ? t1
-                                                           : t0 + dir * T(k) * interval);
+    for (std::size_t k = 0; k <= n; ++k)
+      out.push_back(k == n && std::abs(T(k) * interval - span) <= T(1e-12) * span ? t1 : t0 + dir * T(k) * interval);
     return out;
   }
   void operator()(T t, const particle_batch<T>& p) { f(t, p); }
@@ -107,8 +106,10 @@ std::vector<T> observation_times(O& o, T t0, T t1) {
     ts = o.times(t0, t1);
     for (const T t : ts) require_finite("observer", "time", t);
     std::erase_if(ts, [&](T t) { return t < std::min(t0, t1) || t > std::max(t0, t1); });
-    if (t1 >= t0) std::sort(ts.begin(), ts.end());
-    else std::sort(ts.begin(), ts.end(), std::greater<T>());
+    if (t1 >= t0)
+      std::sort(ts.begin(), ts.end());
+    else
+      std::sort(ts.begin(), ts.end(), std::greater<T>());
     ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
     return ts;
   }

@@ -41,20 +41,25 @@ KEELER_NAMESPACE_BEGIN
 /// Why a particle was removed.
 enum class removal_cause : std::uint8_t {
   none = 0,
-  hill_sphere = 1,    ///< entered a planet's Hill sphere
-  beyond_r_max = 2,   ///< went farther than r_max from the star
-  solver_failure = 3, ///< the Kepler solver could not advance it
-  other = 4,          ///< a rule of the user's own (docs/extending.md)
+  hill_sphere = 1,     ///< entered a planet's Hill sphere
+  beyond_r_max = 2,    ///< went farther than r_max from the star
+  solver_failure = 3,  ///< the Kepler solver could not advance it
+  other = 4,           ///< a rule of the user's own (docs/extending.md)
 };
 
 /// A short name for a cause ("hill_sphere", ...).
 constexpr std::string_view name(removal_cause c) {
   switch (c) {
-    case removal_cause::none: return "none";
-    case removal_cause::hill_sphere: return "hill_sphere";
-    case removal_cause::beyond_r_max: return "beyond_r_max";
-    case removal_cause::solver_failure: return "solver_failure";
-    case removal_cause::other: return "other";
+    case removal_cause::none:
+      return "none";
+    case removal_cause::hill_sphere:
+      return "hill_sphere";
+    case removal_cause::beyond_r_max:
+      return "beyond_r_max";
+    case removal_cause::solver_failure:
+      return "solver_failure";
+    case removal_cause::other:
+      return "other";
   }
   return "unknown";
 }
@@ -76,9 +81,8 @@ namespace detail {
 /// then id): the order every integrator reports them in.
 template <class T>
 void sort_removals(std::vector<removal_record<T>>& r, T dir) {
-  std::sort(r.begin(), r.end(), [dir](const auto& a, const auto& b) {
-    return a.t != b.t ? dir * a.t < dir * b.t : a.id < b.id;
-  });
+  std::sort(r.begin(), r.end(),
+            [dir](const auto& a, const auto& b) { return a.t != b.t ? dir * a.t < dir * b.t : a.id < b.id; });
 }
 }  // namespace detail
 
@@ -108,8 +112,7 @@ struct hill_sphere_rule {
     detail::require(lookback_yr >= T(0), "hill_sphere_rule", "lookback", lookback_yr, "must be >= 0 (yr)");
   }
 
-  void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out,
-            std::int32_t* body) const {
+  void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out, std::int32_t* body) const {
     for (std::size_t b = 1; b < field.size(); ++b) {
       const T rh = factor * field.hill_radius[b];
       if (!(rh > T(0))) continue;
@@ -159,8 +162,7 @@ struct beyond_distance_rule {
     detail::require(r > T(0), "beyond_distance_rule", "r_max", r, "must be > 0");
   }
 
-  void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out,
-            std::int32_t*) const {
+  void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out, std::int32_t*) const {
     const T sx = field.position[0].x(), sy = field.position[0].y(), sz = field.position[0].z();
     const T r2max = r_max * r_max;
     for (std::size_t i = 0; i < p.n; ++i) {  // vectorizes: r_max removal (tests/vectorize)
@@ -185,8 +187,7 @@ struct removal_rules {
       : rules(std::move(rs)...) {}
 
   template <class T>
-  void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out,
-            std::int32_t* body) const {
+  void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out, std::int32_t* body) const {
     std::apply([&](const auto&... r) { (r.flag(field, p, out, body), ...); }, rules);
   }
 };
@@ -208,10 +209,8 @@ hill_or_distance_removal<T> hill_or_distance(T r_max, T lookback = T(0)) {
 
 /// What a removal rule must provide (see the header's table).
 template <class R, class T = double>
-concept removal_rule =
-    std::copy_constructible<R> && std::default_initializable<R> &&
-    requires(const R& r, const body_field<T>& f, const particle_view<T>& p, removal_cause* c, std::int32_t* b) {
-      r.flag(f, p, c, b);
-    };
+concept removal_rule = std::copy_constructible<R> && std::default_initializable<R> &&
+                       requires(const R& r, const body_field<T>& f, const particle_view<T>& p, removal_cause* c,
+                                std::int32_t* b) { r.flag(f, p, c, b); };
 
 KEELER_NAMESPACE_END

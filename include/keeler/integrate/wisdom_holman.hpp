@@ -89,9 +89,9 @@ KEELER_NAMESPACE_BEGIN
 /// Options of the Wisdom-Holman map (designated initializers: {.dt = 41.07, .threads = 2}).
 template <class T = double>
 struct wisdom_holman_options {
-  T dt = T(0);                       ///< the step (yr), > 0; the direction is that of t1 - t0
-  unsigned threads = 1;              ///< threads for the test particles (>= 1)
-  std::size_t segment_steps = 1024;  ///< steps the planets run ahead of the particles
+  T dt = T(0);                         ///< the step (yr), > 0; the direction is that of t1 - t0
+  unsigned threads = 1;                ///< threads for the test particles (>= 1)
+  std::size_t segment_steps = 1024;    ///< steps the planets run ahead of the particles
   std::size_t chunk_particles = 1024;  ///< particles per piece of the threads' work (>= 1; see "Work and threads")
 };
 
@@ -217,8 +217,8 @@ class wh_jacobi_planets {
     f.frame_acceleration = vec3<T>::Zero();
     f.hill.assign(gm_.size(), T(0));
     for (std::size_t i = 1; i < gm_.size(); ++i)
-      f.hill[i] = hill_radius(gm_[0], gm_[i], vec3<T>(f.position[i] - f.position[0]),
-                              vec3<T>(f.velocity[i] - f.velocity[0]));
+      f.hill[i] =
+          hill_radius(gm_[0], gm_[i], vec3<T>(f.position[i] - f.position[0]), vec3<T>(f.velocity[i] - f.velocity[0]));
   }
   /// The system now (synchronized), heliocentric, at time t.
   nbody_planets<T> system(T t) const {
@@ -282,8 +282,8 @@ class wisdom_holman
   using driver = integrator_driver<wisdom_holman_options<typename System::scalar_type>, System, Force, Removal>;
 
  public:
-  using typename driver::scalar_type;
   using typename driver::options_type;
+  using typename driver::scalar_type;
   using stats_type = wisdom_holman_stats;
   static constexpr integrator_kind kind = integrator_kind::wisdom_holman;
   /// With nbody_planets the map integrates the planets along with the
@@ -322,8 +322,7 @@ class wisdom_holman
     detail::require(options.dt > T(0), where, "options.dt", options.dt,
                     "must be > 0 (yr; the direction is that of t1 - t0)");
     detail::check_threads(where, options.threads);
-    detail::require(options.segment_steps >= 1, where, "options.segment_steps", options.segment_steps,
-                    "must be >= 1");
+    detail::require(options.segment_steps >= 1, where, "options.segment_steps", options.segment_steps, "must be >= 1");
     detail::require(options.chunk_particles >= 1, where, "options.chunk_particles", options.chunk_particles,
                     "must be >= 1");
   }
@@ -340,8 +339,8 @@ class wisdom_holman
   /// revisions of the Kepler drift's and the map's arithmetic (a run resumed
   /// with others would not be bitwise the run it continues).
   std::vector<double> fingerprint() const {
-    return this->fingerprint_of(kind, {double(opt_.dt), own_planets ? 1.0 : 0.0,
-                                       double(detail::kepler_drift_revision), double(detail::wisdom_holman_revision)});
+    return this->fingerprint_of(kind, {double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision),
+                                       double(detail::wisdom_holman_revision)});
   }
 
   /// Advances the heliocentric particles from t0 to t1 in place (removed
@@ -379,10 +378,10 @@ class wisdom_holman
   // chunk every step: aligned to two cache lines, no two chunks share one.
   struct alignas(128) chunk {
     particle_batch<T> p;
-    aligned_vector<T> drift_gm;  // only with a central policy
-    aligned_vector<T> inv_r3;  // 1/r^3 at the positions the last drift ended at (kepler_term only)
-    aligned_vector<T> ax, ay, az;  // position-dependent accelerations at the step end
-    aligned_vector<T> vx, vy, vz;  // kicked velocities (copies)
+    aligned_vector<T> drift_gm;                // only with a central policy
+    aligned_vector<T> inv_r3;                  // 1/r^3 at the positions the last drift ended at (kepler_term only)
+    aligned_vector<T> ax, ay, az;              // position-dependent accelerations at the step end
+    aligned_vector<T> vx, vy, vz;              // kicked velocities (copies)
     aligned_vector<T> bx, by, bz, mx, my, mz;  // midpoint kick: velocity-dependent part, midpoint velocities
     std::vector<removal_cause> cause;
     std::vector<std::int32_t> body;
@@ -411,8 +410,8 @@ class wisdom_holman
   // division of k r / |r|^3 are the drift's already (docs/wisdom_holman.md,
   // "Operations per particle-step").
   template <int Part>  // 0: all terms; 1: gravity and position-only terms; 2: velocity-dependent terms only
-  void accelerations(const body_field<T>& field, const chunk& c, const T* vx, const T* vy, const T* vz,
-                     T* ax, T* ay, T* az, const T* inv_r3 = nullptr) const {
+  void accelerations(const body_field<T>& field, const chunk& c, const T* vx, const T* vy, const T* vz, T* ax, T* ay,
+                     T* az, const T* inv_r3 = nullptr) const {
     const std::size_t n = c.p.size();
     const particle_view<T> pv{c.p.x(), c.p.y(), c.p.z(), vx, vy, vz, c.p.beta(), n};
     const acceleration_view<T> av{ax, ay, az, n};
@@ -425,10 +424,11 @@ class wisdom_holman
       const auto gravity = [&](auto k) {
         if (inv_r3)
           detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az,
-                                    detail::central_known_cube<decltype(k), T>{k, inv_r3}, field.frame_acceleration, true);
+                                    detail::central_known_cube<decltype(k), T>{k, inv_r3}, field.frame_acceleration,
+                                    true);
         else
-          detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az, k,
-                                    field.frame_acceleration, true);
+          detail::add_field_gravity(field, first, n, c.p.x(), c.p.y(), c.p.z(), ax, ay, az, k, field.frame_acceleration,
+                                    true);
       };
       if constexpr (central) {
         // drift_gm holds the drift GM (barycentric) or drift GM - G M_star (heliocentric).
@@ -442,9 +442,12 @@ class wisdom_holman
     } else {
       std::fill(ax, ax + n, T(0)), std::fill(ay, ay + n, T(0)), std::fill(az, az + n, T(0));
     }
-    if constexpr (Part == 0) force_.add_acceleration(field, pv, av);
-    else if constexpr (Part == 1) detail::add_acceleration_part<false>(force_, field, pv, av);
-    else detail::add_acceleration_part<true>(force_, field, pv, av);
+    if constexpr (Part == 0)
+      force_.add_acceleration(field, pv, av);
+    else if constexpr (Part == 1)
+      detail::add_acceleration_part<false>(force_, field, pv, av);
+    else
+      detail::add_acceleration_part<true>(force_, field, pv, av);
   }
 
   // The kick of length tau from the chunk's velocities at positions r in
@@ -527,23 +530,24 @@ class wisdom_holman
     if constexpr (central) {
       const T* g = c.drift_gm.data();
       const T shift = own_planets ? T(0) : system_.gm_star();  // heliocentric drift_gm holds drift GM - G M_star
-      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [g, shift](std::size_t i) { return g[i] + shift; }, inv_r3);
+      return detail::kepler_drift_range(
+          c.p, 0, c.p.size(), h, [g, shift](std::size_t i) { return g[i] + shift; }, inv_r3);
     } else {
       detail::check_drift_args("kepler_drift (batch)", h, kepler_gm);
-      return detail::kepler_drift_range(c.p, 0, c.p.size(), h, [kepler_gm](std::size_t) { return kepler_gm; }, inv_r3);
+      return detail::kepler_drift_range(
+          c.p, 0, c.p.size(), h, [kepler_gm](std::size_t) { return kepler_gm; }, inv_r3);
     }
   }
-
 };
 
 template <planetary_system System, class Force, class Removal>
 struct wisdom_holman<System, Force, Removal>::run {
   wisdom_holman& wh;
   particle_batch<T>& out;
-  T t0, t1, dir, h;           // h: the signed full step
-  std::uint64_t full = 0;     // whole steps
-  T last = T(0);              // the signed last step (= h unless partial)
-  std::uint64_t steps = 0;    // all steps
+  T t0, t1, dir, h;         // h: the signed full step
+  std::uint64_t full = 0;   // whole steps
+  T last = T(0);            // the signed last step (= h unless partial)
+  std::uint64_t steps = 0;  // all steps
   std::vector<chunk> chunks;
   wisdom_holman_stats stats;
   // Own planets (nbody_planets) or the ephemeris' fields.
@@ -564,8 +568,10 @@ struct wisdom_holman<System, Force, Removal>::run {
     const T span = std::abs(t1 - t0), dt = wh.opt_.dt;
     full = std::uint64_t(std::floor(span / dt));
     T rem = span - T(full) * dt;
-    if (rem <= T(1e-9) * dt) rem = T(0);  // t1 on the grid (to within 1e-9 of a step)
-    else if (dt - rem <= T(1e-9) * dt) ++full, rem = T(0);
+    if (rem <= T(1e-9) * dt)
+      rem = T(0);  // t1 on the grid (to within 1e-9 of a step)
+    else if (dt - rem <= T(1e-9) * dt)
+      ++full, rem = T(0);
     steps = full + (rem > T(0) ? 1 : 0);
     last = rem > T(0) ? dir * rem : h;
   }
@@ -598,7 +604,8 @@ struct wisdom_holman<System, Force, Removal>::run {
     chunks.resize(detail::wh_chunk_count(n, wh.opt_.threads, wh.opt_.chunk_particles));
     schedule(obs);
     if (steps == 0) {  // t1 = t0: the particles as they are
-      for (; next_obs < requested.size(); ++next_obs) obs(requested[next_obs].t, static_cast<const particle_batch<T>&>(out));
+      for (; next_obs < requested.size(); ++next_obs)
+        obs(requested[next_obs].t, static_cast<const particle_batch<T>&>(out));
       return;
     }
     // The opening half kick, and the observations at t0: done by each chunk
@@ -712,12 +719,16 @@ struct wisdom_holman<System, Force, Removal>::run {
     std::vector<field_storage> fields(k1 - k0);
     for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
       auto& f = fields[k - k0 - 1];
-      if constexpr (own_planets) planets[0].step(step_length(k), k < steps ? step_length(k + 1) : T(0), k, f);
-      else field_at_step(k, f);
+      if constexpr (own_planets)
+        planets[0].step(step_length(k), k < steps ? step_length(k + 1) : T(0), k, f);
+      else
+        field_at_step(k, f);
     }
     if (k1 == steps) {
-      if constexpr (own_planets) planets[0].field_now(end);
-      else end.position = {vec3<T>::Zero()}, end.velocity = {vec3<T>::Zero()};
+      if constexpr (own_planets)
+        planets[0].field_now(end);
+      else
+        end.position = {vec3<T>::Zero()}, end.velocity = {vec3<T>::Zero()};
     }
     return fields;
   }
@@ -772,8 +783,8 @@ struct wisdom_holman<System, Force, Removal>::run {
 
   // The chunk at observation o: at its step end (velocities kicked by the
   // half step h_k / 2 from the drifted state), or by a partial step from there.
-  void observe_chunk(const body_field<T>& f, chunk& ch, T half, const observation& o,
-                     const field_storage& ghost, particle_batch<T>& snap) const {
+  void observe_chunk(const body_field<T>& f, chunk& ch, T half, const observation& o, const field_storage& ghost,
+                     particle_batch<T>& snap) const {
     if (o.partial == T(0)) {
       wh.heliocentric_kicked(f, ch, half, snap);
       return;
@@ -808,7 +819,8 @@ struct wisdom_holman<System, Force, Removal>::run {
       for (std::size_t i : drifted.failed) c.cause[i] = removal_cause::solver_failure;
       wh.removal_.flag(field, particle_view<T>::of(c.p), c.cause.data(), c.body.data());
       const std::size_t nremoved = detail::count_flagged(n, c.cause.data());
-      for (; o < seg_obs.size() && seg_obs[o]->k == k; ++o) observe_chunk(field, c, hk / T(2), *seg_obs[o], ghost[o], snaps[o][ci]);
+      for (; o < seg_obs.size() && seg_obs[o]->k == k; ++o)
+        observe_chunk(field, c, hk / T(2), *seg_obs[o], ghost[o], snaps[o][ci]);
       if (nremoved > 0) {
         // The removed particles only, heliocentric, velocities synchronized.
         chunk gone;

@@ -73,7 +73,7 @@ npy_array<double> batch_rows(const particle_batch<T>& b) {
   a.shape = {b.size(), 8};
   a.data.resize(b.size() * 8);
   for (std::size_t i = 0; i < b.size(); ++i) {
-    const double r[8] = {double(b.id(i)),  double(b.x()[i]),  double(b.y()[i]),  double(b.z()[i]),
+    const double r[8] = {double(b.id(i)),   double(b.x()[i]),  double(b.y()[i]),  double(b.z()[i]),
                          double(b.vx()[i]), double(b.vy()[i]), double(b.vz()[i]), double(b.beta()[i])};
     for (std::size_t q = 0; q < 8; ++q) a.data[i * 8 + q] = r[q];
   }
@@ -150,7 +150,8 @@ inline std::string file_bytes(const std::filesystem::path& p, const std::filesys
 
 inline bool checkpoint_name_ok(std::string_view name) {
   return !name.empty() && name.size() <= 128 &&
-         name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") == std::string_view::npos;
+         name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") ==
+             std::string_view::npos;
 }
 
 /// One manifest line: an array, its file's size and CRC-32.
@@ -193,7 +194,8 @@ inline std::vector<manifest_entry> parse_manifest(std::string_view text, const s
     manifest_entry m;
     m.name = std::string(l.substr(0, s1));
     const std::string_view bytes = l.substr(s1 + 1, s2 - s1 - 1), crc = l.substr(s2 + 1);
-    if (!checkpoint_name_ok(m.name)) checkpoint_fail(dir, "manifest line " + std::to_string(line) + " has a bad array name");
+    if (!checkpoint_name_ok(m.name))
+      checkpoint_fail(dir, "manifest line " + std::to_string(line) + " has a bad array name");
     auto digits = [](std::string_view v, int base, std::uint64_t limit, std::uint64_t& x) {
       if (v.empty() || v.size() > 20) return false;
       x = 0;
@@ -300,7 +302,8 @@ inline std::optional<checkpoint> read_checkpoint(const std::filesystem::path& di
   if (!fs::is_directory(gd))
     detail::checkpoint_fail(dir, "'current' names generation " + std::to_string(*g) + ", which is missing");
   if (!fs::exists(gd / "manifest"))
-    detail::checkpoint_fail(dir, "generation " + std::to_string(*g) + " has no manifest (not a keeler checkpoint, or damaged)");
+    detail::checkpoint_fail(
+        dir, "generation " + std::to_string(*g) + " has no manifest (not a keeler checkpoint, or damaged)");
   const auto entries = detail::parse_manifest(detail::file_bytes(gd / "manifest", dir), dir);
   checkpoint c;
   for (const auto& e : entries) {

@@ -46,8 +46,7 @@ inline void write_csv(const std::string& path, const csv_table& t) {
                   "must equal columns.size()");
   const std::size_t rows = t.columns.empty() ? 0 : t.columns.front().size();
   for (const auto& c : t.columns)
-    detail::require(c.size() == rows, "write_csv", "column length", c.size(),
-                    "must be the same for every column");
+    detail::require(c.size() == rows, "write_csv", "column length", c.size(), "must be the same for every column");
   replace_file(path, "csv file", [&](std::ostream& out) {
     for (std::size_t j = 0; j < t.names.size(); ++j) out << (j ? "," : "") << t.names[j];
     out << '\n';
@@ -69,7 +68,8 @@ inline constexpr std::size_t csv_max_line = std::size_t(16) << 20;
 /// The table from CSV text (name for messages).
 inline csv_table parse_csv(std::string_view text, const std::string& name) {
   auto fail = [&](std::size_t line, const std::string& why) -> void {
-    throw file_error("csv file '" + name + "': " + (line ? "line " + std::to_string(line) + ": " : std::string()) + why);
+    throw file_error("csv file '" + name + "': " + (line ? "line " + std::to_string(line) + ": " : std::string()) +
+                     why);
   };
   auto split = [](std::string_view line) {
     std::vector<std::string_view> f;

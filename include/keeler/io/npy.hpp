@@ -46,14 +46,16 @@ struct npy_array {
 
 namespace detail {
 
-static_assert(std::endian::native == std::endian::little,
-              "keeler's .npy I/O assumes a little-endian machine");
+static_assert(std::endian::native == std::endian::little, "keeler's .npy I/O assumes a little-endian machine");
 
 template <class T>
 constexpr const char* npy_descr() {
-  if constexpr (std::is_same_v<T, double>) return "<f8";
-  else if constexpr (std::is_same_v<T, std::int64_t>) return "<i8";
-  else static_assert(sizeof(T) == 0, "npy: only double and std::int64_t are supported");
+  if constexpr (std::is_same_v<T, double>)
+    return "<f8";
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return "<i8";
+  else
+    static_assert(sizeof(T) == 0, "npy: only double and std::int64_t are supported");
 }
 
 [[noreturn]] inline void npy_fail(const std::string& path, const std::string& why) {
@@ -108,7 +110,8 @@ template <class T>
 npy_layout npy_parse_header(std::string_view h, std::size_t offset, std::uint64_t file_size, const std::string& path) {
   if (h.empty() || h.back() != '\n') npy_fail(path, "header does not end in a newline");
   for (const char c : h)
-    if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') npy_fail(path, "header has a control character");
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
+      npy_fail(path, "header has a control character");
   std::size_t i = 0;
   auto skip = [&] {
     while (i < h.size() && (h[i] == ' ' || h[i] == '\t' || h[i] == '\n')) ++i;
@@ -120,7 +123,8 @@ npy_layout npy_parse_header(std::string_view h, std::size_t offset, std::uint64_
   };
   auto quoted = [&](const char* what) {
     skip();
-    if (i >= h.size() || (h[i] != '\'' && h[i] != '"')) npy_fail(path, std::string("malformed header: expected ") + what);
+    if (i >= h.size() || (h[i] != '\'' && h[i] != '"'))
+      npy_fail(path, std::string("malformed header: expected ") + what);
     const char q = h[i++];
     const std::size_t b = i;
     while (i < h.size() && h[i] != q) ++i;
@@ -147,9 +151,12 @@ npy_layout npy_parse_header(std::string_view h, std::size_t offset, std::uint64_
       have_descr = true;
     } else if (key == "fortran_order") {
       if (have_order) npy_fail(path, "header repeats 'fortran_order'");
-      if (h.substr(i, 5) == "False") i += 5;
-      else if (h.substr(i, 4) == "True") npy_fail(path, "is Fortran-ordered; only C order is read");
-      else npy_fail(path, "malformed header: fortran_order is not True or False");
+      if (h.substr(i, 5) == "False")
+        i += 5;
+      else if (h.substr(i, 4) == "True")
+        npy_fail(path, "is Fortran-ordered; only C order is read");
+      else
+        npy_fail(path, "malformed header: fortran_order is not True or False");
       have_order = true;
     } else if (key == "shape") {
       if (have_shape) npy_fail(path, "header repeats 'shape'");
@@ -170,9 +177,12 @@ npy_layout npy_parse_header(std::string_view h, std::size_t offset, std::uint64_
         }
         out.shape.push_back(d);
         skip();
-        if (i < h.size() && h[i] == ',') ++i;
-        else if (i < h.size() && h[i] == ')') continue;
-        else npy_fail(path, "malformed shape: expected ',' or ')'");
+        if (i < h.size() && h[i] == ',')
+          ++i;
+        else if (i < h.size() && h[i] == ')')
+          continue;
+        else
+          npy_fail(path, "malformed shape: expected ',' or ')'");
       }
       have_shape = true;
     } else {
@@ -184,10 +194,15 @@ npy_layout npy_parse_header(std::string_view h, std::size_t offset, std::uint64_
   skip();
   if (i != h.size()) npy_fail(path, "header has text after its closing '}'");
   if (!have_descr || !have_order || !have_shape)
-    npy_fail(path, std::string("header has no '") + (!have_descr ? "descr" : !have_order ? "fortran_order" : "shape") + "'");
+    npy_fail(path, std::string("header has no '") +
+                       (!have_descr   ? "descr"
+                        : !have_order ? "fortran_order"
+                                      : "shape") +
+                       "'");
   std::size_t count = 1;
   for (const std::size_t d : out.shape) {
-    if (d != 0 && count > std::numeric_limits<std::size_t>::max() / d) npy_fail(path, "shape's element count overflows");
+    if (d != 0 && count > std::numeric_limits<std::size_t>::max() / d)
+      npy_fail(path, "shape's element count overflows");
     count *= d;
   }
   if (count > std::numeric_limits<std::size_t>::max() / sizeof(T)) npy_fail(path, "shape's byte count overflows");
@@ -238,11 +253,10 @@ void write_npy(const std::string& path, const T* data, const std::vector<std::si
 
 /// Overload for a std::vector (shape given, or 1-D by default).
 template <class T>
-void write_npy(const std::string& path, const std::vector<T>& data,
-               std::vector<std::size_t> shape = {}) {
+void write_npy(const std::string& path, const std::vector<T>& data, std::vector<std::size_t> shape = {}) {
   if (shape.empty()) shape = {data.size()};
-  detail::require(detail::npy_product(shape) == data.size(), "write_npy", "data.size()",
-                  data.size(), "must equal the product of the shape");
+  detail::require(detail::npy_product(shape) == data.size(), "write_npy", "data.size()", data.size(),
+                  "must equal the product of the shape");
   write_npy(path, data.data(), shape);
 }
 

@@ -45,10 +45,12 @@ void replace_file(const std::string& path, const std::string& what, Write&& writ
     errno = 0;
     std::forward<Write>(write)(static_cast<std::ostream&>(out));
     out.flush();
-    if (!out) fail(std::string("write failed (") + (errno ? std::strerror(errno) : "stream error") +
-                   "; disk full?); the previous file, if any, is unchanged");
+    if (!out)
+      fail(std::string("write failed (") + (errno ? std::strerror(errno) : "stream error") +
+           "; disk full?); the previous file, if any, is unchanged");
     out.close();
-    if (!out) fail(std::string("closing failed (") + std::strerror(errno) + "); the previous file, if any, is unchanged");
+    if (!out)
+      fail(std::string("closing failed (") + std::strerror(errno) + "); the previous file, if any, is unchanged");
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -64,8 +66,7 @@ inline void make_writable_directory(const std::filesystem::path& dir, const std:
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw file_error(what + " '" + dir.string() + "': cannot create the directory (" + ec.message() + ")");
-  if (!fs::is_directory(dir, ec))
-    throw file_error(what + " '" + dir.string() + "': exists and is not a directory");
+  if (!fs::is_directory(dir, ec)) throw file_error(what + " '" + dir.string() + "': exists and is not a directory");
   const fs::path probe = dir / ".keeler-write-test";
   {
     std::ofstream out(probe, std::ios::trunc);

@@ -151,10 +151,13 @@ inline std::vector<double> gather_doubles(const std::vector<double>& mine, MPI_C
   const int n = count_of(mine.size(), "message");
   const auto ranks = std::size_t(p);
   std::vector<int> counts(ranks), offsets(ranks);
-  if (everywhere) MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  else MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm);
+  if (everywhere)
+    MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  else
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm);
   std::size_t total = 0;
-  for (int q = 0; q < p; ++q) offsets[std::size_t(q)] = count_of(total, "gathered message"), total += std::size_t(counts[std::size_t(q)]);
+  for (int q = 0; q < p; ++q)
+    offsets[std::size_t(q)] = count_of(total, "gathered message"), total += std::size_t(counts[std::size_t(q)]);
   std::vector<double> all;
   if (everywhere || rank(comm) == root) all.resize(total);
   if (everywhere) {
@@ -213,8 +216,8 @@ void collectively(MPI_Comm comm, F&& f) {
 
 /// The ranks' batches concatenated in rank order, on root (and on every
 /// rank if everywhere); the other ranks get an empty batch.
-inline particle_batch<double> gather(const particle_batch<double>& mine, MPI_Comm comm = MPI_COMM_WORLD,
-                                     int root = 0, bool everywhere = false) {
+inline particle_batch<double> gather(const particle_batch<double>& mine, MPI_Comm comm = MPI_COMM_WORLD, int root = 0,
+                                     bool everywhere = false) {
   auto all = detail::gather_doubles(batch_rows(mine).data, comm, root, everywhere);
   if (!everywhere && rank(comm) != root) return {};
   return batch_from_rows<double>(detail::rows_of(std::move(all), 8));
@@ -267,7 +270,8 @@ void integrate_share(I& integ, particle_batch<double>& mine, double a, double b,
   } else {
     std::vector<std::pair<double, particle_batch<double>>> seen;
     collectively(comm, [&] {
-      integ.integrate(mine, a, b, keeler::detail::chunk_share(obs, a, b, first, [&](double t, const particle_batch<double>& p) {
+      integ.integrate(mine, a, b,
+                      keeler::detail::chunk_share(obs, a, b, first, [&](double t, const particle_batch<double>& p) {
                         seen.emplace_back(t, p);
                       }));
     });

@@ -98,7 +98,7 @@ class thread_pool {
   thread_pool& operator=(const thread_pool&) = delete;
   ~thread_pool() {
     if (process_id() != pid_) {  // a forked child: the workers are the parent's
-      (void)w_.release();  // left alone, not joined or destroyed (the process is ending)
+      (void)w_.release();        // left alone, not joined or destroyed (the process is ending)
       return;
     }
     {

@@ -44,7 +44,7 @@ KEELER_NAMESPACE_BEGIN
 /// Result of exact_forced_eccentricity.
 template <class T = double>
 struct forced_orbit_result {
-  T e = T(0);              ///< the exact forced eccentricity (aligned with the planet)
+  T e = T(0);                   ///< the exact forced eccentricity (aligned with the planet)
   T e_laplace_lagrange = T(0);  ///< the L-L value, for comparison
   int quadrature_points = 0;    ///< points per orbit in the converged averages
   int root_iterations = 0;
@@ -140,8 +140,7 @@ forced_orbit_result<T> exact_forced_eccentricity(T a_pl, T e_pl, T a) {
   constexpr const char* where = "exact_forced_eccentricity";
   detail::require(a_pl > T(0), where, "a_pl", a_pl, "must be > 0");
   detail::require(e_pl >= T(0) && e_pl < T(1), where, "e_pl", e_pl, "must satisfy 0 <= e_pl < 1");
-  detail::require(a > a_pl * (T(1) + e_pl), where, "a", a,
-                  "must exceed the planet's apoapsis a_pl (1 + e_pl)");
+  detail::require(a > a_pl * (T(1) + e_pl), where, "a", a, "must exceed the planet's apoapsis a_pl (1 + e_pl)");
   forced_orbit_result<T> out;
   out.e_laplace_lagrange = forced_eccentricity(a_pl, e_pl, a);
   if (e_pl == T(0)) return out;
@@ -160,8 +159,9 @@ forced_orbit_result<T> exact_forced_eccentricity(T a_pl, T e_pl, T a) {
   for (int widen = 0; widen < 8 && !(ghi > T(0)) && hi < e_max; ++widen)
     hi = std::min(e_max, hi + T(0.5) * (e_max - hi)), ghi = g(hi);
   if (!(glo < T(0) && ghi > T(0)))
-    throw numerical_failure(std::string(where) + ": dR/de does not change sign between e = " +
-                            detail::format_value(lo) + " and " + detail::format_value(hi) + " for a_pl = " + detail::format_value(a_pl) +
+    throw numerical_failure(std::string(where) +
+                            ": dR/de does not change sign between e = " + detail::format_value(lo) + " and " +
+                            detail::format_value(hi) + " for a_pl = " + detail::format_value(a_pl) +
                             ", e_pl = " + detail::format_value(e_pl) + ", a = " + detail::format_value(a));
   std::uintmax_t iters = 100;
   const auto tol = boost::math::tools::eps_tolerance<T>(std::numeric_limits<T>::digits - 8);

@@ -49,13 +49,13 @@ KEELER_NAMESPACE_BEGIN
 /// One planet for Laplace-Lagrange theory (angles in radians).
 template <class T = double>
 struct secular_planet {
-  T mass = T(0);          ///< Msun
-  T a = T(0);             ///< au
+  T mass = T(0);  ///< Msun
+  T a = T(0);     ///< au
   T e = T(0);
-  T varpi = T(0);         ///< longitude of periapsis
-  T inc = T(0);           ///< inclination
-  T Omega = T(0);         ///< longitude of the ascending node
-  T mean_motion = T(0);   ///< rad/yr; 0: sqrt(G (m_c + m) / a^3)
+  T varpi = T(0);        ///< longitude of periapsis
+  T inc = T(0);          ///< inclination
+  T Omega = T(0);        ///< longitude of the ascending node
+  T mean_motion = T(0);  ///< rad/yr; 0: sqrt(G (m_c + m) / a^3)
 };
 
 /// Eccentricity and inclination vectors (h, k) = e (sin varpi, cos varpi),
@@ -86,8 +86,7 @@ class laplace_lagrange {
   using vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 
   /// m_central in Msun; planets with distinct semimajor axes.
-  laplace_lagrange(T m_central, std::vector<secular_planet<T>> planets)
-      : mc_(m_central), planets_(std::move(planets)) {
+  laplace_lagrange(T m_central, std::vector<secular_planet<T>> planets) : mc_(m_central), planets_(std::move(planets)) {
     constexpr const char* where = "laplace_lagrange";
     detail::require_finite(where, "m_central", m_central);
     detail::require(m_central > T(0), where, "m_central", m_central, "must be > 0");
@@ -101,8 +100,7 @@ class laplace_lagrange {
       for (std::size_t k = 0; k < j; ++k)
         detail::require(planets_[k].a != p.a, where, "planet a", p.a,
                         "must differ between planets (alpha = 1 has no Laplace coefficient)");
-      if (p.mean_motion == T(0))
-        p.mean_motion = std::sqrt(constants::G_v<T> * (mc_ + p.mass) / (p.a * p.a * p.a));
+      if (p.mean_motion == T(0)) p.mean_motion = std::sqrt(constants::G_v<T> * (mc_ + p.mass) / (p.a * p.a * p.a));
     }
     A_ = matrix::Zero(n, n);
     B_ = matrix::Zero(n, n);
@@ -150,7 +148,8 @@ class laplace_lagrange {
   /// the nodal rate is B = -A).
   T free_precession(T a) const {
     T A = T(0);
-    for (const auto& p : planets_) A += particle_coupling(a, p) * laplace_coefficient(T(1.5), 1, detail::alpha_pair(a, p.a).first);
+    for (const auto& p : planets_)
+      A += particle_coupling(a, p) * laplace_coefficient(T(1.5), 1, detail::alpha_pair(a, p.a).first);
     return A;
   }
 
@@ -182,8 +181,7 @@ class laplace_lagrange {
  private:
   // n/4 m_j/m_c alpha abar for a massless particle at a.
   T particle_coupling(T a, const secular_planet<T>& p) const {
-    detail::require(a != p.a, "laplace_lagrange", "a", a,
-                    "must differ from every planet's semimajor axis");
+    detail::require(a != p.a, "laplace_lagrange", "a", a, "must differ from every planet's semimajor axis");
     const auto [al, ab] = detail::alpha_pair(a, p.a);
     const T n = std::sqrt(constants::G_v<T> * mc_ / (a * a * a));
     return n / T(4) * p.mass / mc_ * al * ab;
@@ -191,12 +189,11 @@ class laplace_lagrange {
 
   // Eigen-decomposition of M and the mode amplitudes S_i >= 0 and phases
   // fitted to the planets' initial (h, k) (or (p, q)).
-  static void solve_modes(const matrix& M, const std::vector<secular_planet<T>>& pl, bool ecc,
-                          vector& freq, matrix& vec, vector& amp, vector& phase) {
+  static void solve_modes(const matrix& M, const std::vector<secular_planet<T>>& pl, bool ecc, vector& freq,
+                          matrix& vec, vector& amp, vector& phase) {
     const Eigen::Index n = M.rows();
     Eigen::EigenSolver<matrix> es(M);
-    if (es.info() != Eigen::Success)
-      throw numerical_failure("laplace_lagrange: eigen-decomposition failed");
+    if (es.info() != Eigen::Success) throw numerical_failure("laplace_lagrange: eigen-decomposition failed");
     freq = es.eigenvalues().real();
     vec = es.eigenvectors().real();
     // Normalize each eigenvector to unit length with a positive largest entry.
@@ -243,8 +240,7 @@ T forced_eccentricity(T a_pl, T e_pl, T a) {
 /// The inverse: the planet eccentricity that forces e_forced at a.
 template <class T>
 T planet_eccentricity_for_forced(T a_pl, T e_forced, T a) {
-  detail::require(e_forced >= T(0), "planet_eccentricity_for_forced", "e_forced", e_forced,
-                  "must be >= 0");
+  detail::require(e_forced >= T(0), "planet_eccentricity_for_forced", "e_forced", e_forced, "must be >= 0");
   const T ratio = forced_eccentricity(a_pl, T(1) / T(2), a) * T(2);  // b2 / b1
   const T e_pl = e_forced / ratio;
   detail::require(e_pl < T(1), "planet_eccentricity_for_forced", "e_forced", e_forced,

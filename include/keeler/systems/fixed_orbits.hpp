@@ -126,8 +126,8 @@ class fixed_orbit_planets {
   /// field_at for integrators whose particles each keep their own time (the
   /// lanes of Bulirsch-Stoer). The same table and Horner sum as field_at,
   /// positions only, eight times at once so that their Horner chains overlap.
-  void planet_positions(std::size_t j, std::size_t n, const T* __restrict t, T* __restrict x,
-                        T* __restrict y, T* __restrict z, T* __restrict inv_r3) const {
+  void planet_positions(std::size_t j, std::size_t n, const T* __restrict t, T* __restrict x, T* __restrict y,
+                        T* __restrict z, T* __restrict inv_r3) const {
     constexpr std::size_t B = 8;
     const orbit& o = orbits_[j];
     std::int32_t seg[B];
@@ -163,7 +163,7 @@ class fixed_orbit_planets {
   void locate(const orbit& o, const T* __restrict t, std::int32_t* __restrict seg, T* __restrict u) const {
     constexpr T inv_two_pi = T(1) / (T(2) * std::numbers::pi_v<T>);
     const T pieces = T(o.segments), last = T(o.segments - 1), m0 = o.m0, n = o.n, t0 = t0_;
-#pragma GCC unroll 1  // a loop for the vectorizer, not eight scalar copies
+#pragma GCC unroll 1                       // a loop for the vectorizer, not eight scalar copies
     for (std::size_t l = 0; l < B; ++l) {  // vectorizes: x86-64-v3, x86-64-v4
       const T turns = (m0 + n * (t[l] - t0)) * inv_two_pi;
       const T w = (turns - detail::lane_floor(turns)) * pieces;  // in [0, pieces]
@@ -214,7 +214,8 @@ class fixed_orbit_planets {
     o.error = T(0);
     for (std::size_t seg = 0; seg < o.segments; ++seg) {
       std::array<typename table_t::sample, table_t::coefficients> at;
-      for (std::size_t k = 0; k < table_t::coefficients; ++k) at[k] = exact_state(o, mean_anomaly(seg, table_t::node(k)));
+      for (std::size_t k = 0; k < table_t::coefficients; ++k)
+        at[k] = exact_state(o, mean_anomaly(seg, table_t::node(k)));
       o.table.append(at);
       for (const double u : table_t::check_points)
         o.error = std::max(o.error, o.table.difference(seg, T(u), exact_state(o, mean_anomaly(seg, T(u)))));

@@ -53,10 +53,10 @@ KEELER_NAMESPACE_BEGIN
 /// Options of planet_ephemeris (see the header).
 template <class T = double>
 struct planet_ephemeris_options {
-  T tolerance = T(1e-14);               ///< table vs integration at the check points
-  std::size_t pieces_per_orbit = 64;    ///< first try; doubled until tolerance
+  T tolerance = T(1e-14);             ///< table vs integration at the check points
+  std::size_t pieces_per_orbit = 64;  ///< first try; doubled until tolerance
   std::size_t max_pieces_per_orbit = 4096;
-  std::size_t steps_per_orbit = 400;    ///< integration steps per shortest time scale (at least)
+  std::size_t steps_per_orbit = 400;  ///< integration steps per shortest time scale (at least)
 };
 
 /// Planets integrated under their mutual gravity and tabulated (see the header).
@@ -102,9 +102,7 @@ class planet_ephemeris {
   std::size_t planets() const noexcept { return system_.planets(); }
   T planet_gm(std::size_t j) const { return system_.planet_gm(j); }
   /// Whether [min(t0, t1), max(t0, t1)] lies within the tabulated span.
-  bool covers(T t0, T t1) const noexcept {
-    return std::min(t0, t1) >= t_begin() && std::max(t0, t1) <= t_end();
-  }
+  bool covers(T t0, T t1) const noexcept { return std::min(t0, t1) >= t_begin() && std::max(t0, t1) <= t_end(); }
 
   /// The bodies at t, heliocentric (star = body 0 at the origin); Hill
   /// radii from each planet's osculating semimajor axis at t.
@@ -129,8 +127,8 @@ class planet_ephemeris {
   }
 
   /// Planet j's position and 1/r^3 at n times t[l], eight at a time.
-  void planet_positions(std::size_t j, std::size_t n, const T* __restrict t, T* __restrict x,
-                        T* __restrict y, T* __restrict z, T* __restrict inv_r3) const {
+  void planet_positions(std::size_t j, std::size_t n, const T* __restrict t, T* __restrict x, T* __restrict y,
+                        T* __restrict z, T* __restrict inv_r3) const {
     constexpr std::size_t B = 8;
     std::int32_t piece[B];
     T u[B];
@@ -211,7 +209,7 @@ class planet_ephemeris {
   template <std::size_t B>
   void locate(const T* __restrict t, std::int32_t* __restrict piece, T* __restrict u) const {
     const T first = T(k_min_), last = T(k_max_ - 1), epoch = system_.epoch(), length = length_;
-#pragma GCC unroll 1  // a loop for the vectorizer, not eight scalar copies
+#pragma GCC unroll 1                       // a loop for the vectorizer, not eight scalar copies
     for (std::size_t l = 0; l < B; ++l) {  // vectorizes: x86-64-v3, x86-64-v4
       const T w = (t[l] - epoch) / length;
       const T f = detail::lane_floor(w);
@@ -253,8 +251,14 @@ class planet_ephemeris {
     for (std::size_t j = 1; j < nb; ++j) {
       const T x = y[3 * j] - y[0], yy = y[3 * j + 1] - y[1], z = y[3 * j + 2] - y[2];
       const T r = std::sqrt(x * x + yy * yy + z * z);
-      out[j - 1] = {x, yy, z, T(1) / (r * r * r), y[off + 3 * j] - y[off], y[off + 3 * j + 1] - y[off + 1],
-                    y[off + 3 * j + 2] - y[off + 2], T(0)};
+      out[j - 1] = {x,
+                    yy,
+                    z,
+                    T(1) / (r * r * r),
+                    y[off + 3 * j] - y[off],
+                    y[off + 3 * j + 1] - y[off + 1],
+                    y[off + 3 * j + 2] - y[off + 2],
+                    T(0)};
     }
   }
 
@@ -288,7 +292,8 @@ class planet_ephemeris {
     std::vector<point> pts;
     for (std::size_t q = 0; q < table_t::coefficients; ++q) pts.push_back({table_t::node(q), int(q)});
     for (const double u : table_t::check_points) pts.push_back({T(u), -1});
-    std::sort(pts.begin(), pts.end(), [dir](const point& a, const point& b) { return dir > 0 ? a.u < b.u : a.u > b.u; });
+    std::sort(pts.begin(), pts.end(),
+              [dir](const point& a, const point& b) { return dir > 0 ? a.u < b.u : a.u > b.u; });
     std::array<std::vector<typename table_t::sample>, table_t::coefficients> at_nodes;
     std::vector<std::pair<T, std::vector<typename table_t::sample>>> at_checks;
     std::vector<typename table_t::sample> s;
@@ -297,8 +302,10 @@ class planet_ephemeris {
       advance(end, (p.u - u_now) * T(0.5) * length_, ta + (p.u + T(1)) * T(0.5) * length_);
       u_now = p.u;
       sample(end.y, s);
-      if (p.node >= 0) at_nodes[std::size_t(p.node)] = s;
-      else at_checks.push_back({p.u, s});
+      if (p.node >= 0)
+        at_nodes[std::size_t(p.node)] = s;
+      else
+        at_checks.push_back({p.u, s});
     }
     for (std::size_t j = 0; j < planets(); ++j) {
       std::array<typename table_t::sample, table_t::coefficients> nodes;

@@ -60,17 +60,17 @@ void check_system_args(const char* where, T gm_star, const std::vector<massive_b
 
 /// A planetary system that gives the massive bodies at any time (see the header).
 template <class S>
-concept ephemeris = requires(const S& s, typename S::scalar_type t, std::size_t j,
-                             body_field_storage<typename S::scalar_type>& out,
-                             const typename S::scalar_type* tl, typename S::scalar_type* p) {
-  typename S::scalar_type;
-  { s.gm_star() } -> std::convertible_to<typename S::scalar_type>;
-  { s.planets() } -> std::convertible_to<std::size_t>;
-  { s.planet_gm(j) } -> std::convertible_to<typename S::scalar_type>;
-  s.field_at(t, out);
-  s.planet_positions(j, j, tl, p, p, p, p);
-  { s.covers(t, t) } -> std::convertible_to<bool>;
-};
+concept ephemeris =
+    requires(const S& s, typename S::scalar_type t, std::size_t j, body_field_storage<typename S::scalar_type>& out,
+             const typename S::scalar_type* tl, typename S::scalar_type* p) {
+      typename S::scalar_type;
+      { s.gm_star() } -> std::convertible_to<typename S::scalar_type>;
+      { s.planets() } -> std::convertible_to<std::size_t>;
+      { s.planet_gm(j) } -> std::convertible_to<typename S::scalar_type>;
+      s.field_at(t, out);
+      s.planet_positions(j, j, tl, p, p, p, p);
+      { s.covers(t, t) } -> std::convertible_to<bool>;
+    };
 
 /// The star and its planets at an epoch, to be integrated under their mutual
 /// gravity (Newtonian point masses) by the integrator that takes them.

@@ -11,7 +11,7 @@ int main() {
   const double period = 2 * std::acos(-1.0) / std::sqrt(gm);
   if (!keeler::kepler_drift(s, period, gm).ok()) return 2;
   const double err = (s.r - keeler::vec3<>(1.0, 0.0, 0.0)).norm();
-  std::printf("keeler %d.%d.%d consumer: |r - r0| after one period = %.3e au\n",
-              keeler::version.major, keeler::version.minor, keeler::version.patch, err);
+  std::printf("keeler %d.%d.%d consumer: |r - r0| after one period = %.3e au\n", keeler::version.major,
+              keeler::version.minor, keeler::version.patch, err);
   return err < 1e-12 ? 0 : 1;
 }

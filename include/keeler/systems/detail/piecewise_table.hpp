@@ -37,17 +37,13 @@ class piecewise_table {
 
   /// The k-th Chebyshev node in [-1, 1], cos(pi (k + 1/2) / 8) (k = 0 is
   /// the node nearest u = +1).
-  static T node(std::size_t k) {
-    return std::cos(std::numbers::pi_v<T> * (T(k) + T(0.5)) / T(coefficients));
-  }
+  static T node(std::size_t k) { return std::cos(std::numbers::pi_v<T> * (T(k) + T(0.5)) / T(coefficients)); }
   /// Points between the nodes (and the ends) at which a piece is checked.
   static constexpr std::array<double, 8> check_points = {-1, -0.9, -0.5, 0, 0.35, 0.8, 0.97, 1};
 
   std::size_t pieces() const noexcept { return pos_.size() / (coefficients * 4); }
   void clear() { pos_.clear(), vel_.clear(); }
-  void reserve(std::size_t pieces) {
-    pos_.reserve(pieces * coefficients * 4), vel_.reserve(pieces * coefficients * 4);
-  }
+  void reserve(std::size_t pieces) { pos_.reserve(pieces * coefficients * 4), vel_.reserve(pieces * coefficients * 4); }
 
   /// Appends a piece from the values at the nodes u_k = node(k): a discrete
   /// cosine transform to the Chebyshev coefficients, then the power basis
@@ -76,8 +72,10 @@ class piecewise_table {
   /// Appends a copy of piece p of another table.
   void append_piece(const piecewise_table& other, std::size_t p) {
     const std::size_t w = coefficients * 4;
-    pos_.insert(pos_.end(), other.pos_.begin() + std::ptrdiff_t(p * w), other.pos_.begin() + std::ptrdiff_t((p + 1) * w));
-    vel_.insert(vel_.end(), other.vel_.begin() + std::ptrdiff_t(p * w), other.vel_.begin() + std::ptrdiff_t((p + 1) * w));
+    pos_.insert(pos_.end(), other.pos_.begin() + std::ptrdiff_t(p * w),
+                other.pos_.begin() + std::ptrdiff_t((p + 1) * w));
+    vel_.insert(vel_.end(), other.vel_.begin() + std::ptrdiff_t(p * w),
+                other.vel_.begin() + std::ptrdiff_t((p + 1) * w));
   }
 
   /// x, y, z, 1/r^3 of a piece at u.
@@ -161,14 +159,13 @@ class piecewise_table {
       constexpr std::size_t N = coefficients;
       for (std::size_t i = 0; i < N; ++i)
         for (std::size_t k = 0; k < N; ++k)
-          b.dct[i][k] = (i == 0 ? 1.0L : 2.0L) / (long double)N *
-                        std::cos(std::numbers::pi_v<long double> * (long double)i * ((long double)k + 0.5L) /
-                                 (long double)N);
+          b.dct[i][k] =
+              (i == 0 ? 1.0L : 2.0L) / (long double)N *
+              std::cos(std::numbers::pi_v<long double> * (long double)i * ((long double)k + 0.5L) / (long double)N);
       b.power[0][0] = 1;
       b.power[1][1] = 1;
       for (std::size_t n = 1; n + 1 < N; ++n)
-        for (std::size_t k = 0; k < N; ++k)
-          b.power[n + 1][k] = (k > 0 ? 2 * b.power[n][k - 1] : 0) - b.power[n - 1][k];
+        for (std::size_t k = 0; k < N; ++k) b.power[n + 1][k] = (k > 0 ? 2 * b.power[n][k - 1] : 0) - b.power[n - 1][k];
       return b;
     }();
     return m;
