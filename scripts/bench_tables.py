@@ -46,15 +46,14 @@ COUNTERS = [
 ]
 
 SECTIONS = [
-    ("Kepler drift", "BM_kepler_drift"),
-    ("Wisdom–Holman map", "BM_wisdom_holman"),
-    ("Bulirsch–Stoer", "BM_bulirsch_stoer"),
-    ("Bulirsch–Stoer: Boost.Odeint on the same right-hand side", "BM_odeint"),
-    ("Planet ephemeris", "BM_planet_ephemeris"),
-    ("Secular theory", "BM_laplace"),
-    ("Secular theory", "BM_forced"),
-    ("Disk", "BM_wire"),
-    ("Machine: single operations", "BM_operation"),
+    ("Kepler drift", ("BM_kepler_drift",)),
+    ("Wisdom–Holman map", ("BM_wisdom_holman",)),
+    ("Bulirsch–Stoer", ("BM_bulirsch_stoer",)),
+    ("Bulirsch–Stoer: Boost.Odeint on the same right-hand side", ("BM_odeint",)),
+    ("Planet ephemeris", ("BM_planet_ephemeris",)),
+    ("Secular theory", ("BM_laplace", "BM_forced")),
+    ("Disk", ("BM_wire",)),
+    ("Machine: single operations", ("BM_operation",)),
 ]
 
 
@@ -90,6 +89,25 @@ def fmt(v):
 
 def value(b, counter):
     return b[counter] if counter else b["real_time"]
+
+
+def equal_error_ratios(m):
+    """Odeint's cost over keeler's at Odeint's final error: keeler's cost
+    interpolated log-log between its two 64-grain runs that bracket it."""
+    import math
+    ours = sorted((m[r]["final_rel_error"], m[r]["us_per_particle_orbit"]) for r in m
+                  if r.startswith("BM_bulirsch_stoer_orbit/") and "final_rel_error" in m[r])
+    rows = []
+    for r in sorted(m):
+        if not r.startswith("BM_odeint") or "final_rel_error" not in m[r]:
+            continue
+        e, cost = m[r]["final_rel_error"], m[r]["us_per_particle_orbit"]
+        for (e0, c0), (e1, c1) in zip(ours, ours[1:]):
+            if e0 <= e <= e1 and e0 > 0:
+                w = (math.log(e) - math.log(e0)) / (math.log(e1) - math.log(e0))
+                ck = math.exp(math.log(c0) + w * (math.log(c1) - math.log(c0)))
+                rows.append((e, cost / ck))
+    return rows
 
 
 def context_lines(doc):
@@ -128,19 +146,22 @@ def page(doc):
     for what, num, den, counter in RATIOS:
         if num in m and den in m:
             lines.append(f"| {what} | {value(m[num], counter) / value(m[den], counter):.2f}x |")
+    for e, ratio in equal_error_ratios(m):
+        lines.append(f"| Bulirsch–Stoer (64 grains) against Boost.Odeint at the same worst final error, {e:.1e} | "
+                     f"{ratio:.2f}x |")
     done = set()
-    for title, prefix in SECTIONS:
-        runs = [r for r in m if r.startswith(prefix) and r not in done]
+    for title, prefixes in SECTIONS:
+        runs = [r for r in m if r.startswith(prefixes) and r not in done]
         if not runs:
             continue
         done.update(runs)
         shown = [(k, h) for k, h in COUNTERS if any(k in m[r] for r in runs)]
-        lines += ["", f"## {title}", "", "| benchmark | time | " + " | ".join(h for _, h in shown) + " |",
+        lines += ["", f"## {title}", "", "| benchmark | time |" + "".join(f" {h} |" for _, h in shown),
                   "|---|---|" + "---|" * len(shown)]
         for r in runs:
             b = m[r]
-            cells = [fmt(b[k]) if k in b else "" for k, _ in shown]
-            lines.append(f"| `{r}` | {fmt(b['real_time'])} {b['time_unit']} | " + " | ".join(cells) + " |")
+            cells = "".join(f" {fmt(b[k]) if k in b else ''} |" for k, _ in shown)
+            lines.append(f"| `{r}` | {fmt(b['real_time'])} {b['time_unit']} |" + cells)
     return "\n".join(lines) + "\n"
 
 
