@@ -28,7 +28,7 @@
 // accelerations are read and written once per group; every loop is a plain
 // loop over restrict pointers that the compiler vectorizes (64-byte vectors
 // with AVX-512, 32-byte with AVX2; an accessor-struct version of the lane
-// loop came out scalar with AVX-512 and cost Bulirsch-Stoer 1.6x).
+// loop came out scalar with AVX-512).
 #pragma once
 
 #include <keeler/core/config.hpp>

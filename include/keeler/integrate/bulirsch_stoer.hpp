@@ -334,169 +334,228 @@ struct bulirsch_stoer<System, Force, Removal>::run {
     bs_parts::control<T> saved_ctl;
   };
 
+  struct thread_lanes;
+
   void lanes_of_one_thread(std::atomic<std::size_t>& next, bulirsch_stoer_stats& out) {
-    const std::size_t hi = batch.size();
-    const auto& C = bs.control_;
-    auto take = [&]() { return next.fetch_add(1, std::memory_order_relaxed); };
-    // Counted here and stored at the end: the threads' stats sit side by
-    // side in memory, and counting into them directly would bounce their
-    // cache line between the cores at every column.
-    bulirsch_stoer_stats st;
-    workspace ws(eph);
-    // y: the states; yc: the rounding errors of their compensated sums.
-    lane6 y, yc, f0, ynew, start;
-    bs_parts::midpoint_work<T, W> mid;
-    std::array<std::array<lane6, bs_parts::max_columns + 1>, 2> rows;
-    alignas(64) T t[W], H[W], err[W], beta[W];
-    std::array<lane_state, W> lanes;
-    const T dir = t1 >= t0 ? T(1) : T(-1);
-    std::size_t live = 0;
-    const std::size_t nobs = obs_times.size();
-    auto target = [&](std::size_t l) { return lanes[l].ghost ? obs_times[lanes[l].next_obs] : t1; };
-    auto record = [&](std::size_t l) {  // lane l is at observed time next_obs
-      const std::size_t slot = lanes[l].next_obs * hi + lanes[l].index;
-      for (int q = 0; q < 3; ++q) obs_state[slot].r[q] = y.c[q][l], obs_state[slot].v[q] = y.c[q + 3][l];
-      seen[slot] = 1;
-      ++lanes[l].next_obs;
-    };
+    thread_lanes lanes(*this, next);
+    if (lanes.fill()) lanes.integrate();
+    out = lanes.st;
+  }
+};
 
-    // Puts particle i into lane l (state, time t0, initial step and order).
-    auto load = [&](std::size_t l, std::size_t i) {
-      const auto s = batch.state(i);
-      for (int q = 0; q < 3; ++q) start.c[q][l] = s.r[q], start.c[q + 3][l] = s.v[q];
+// One thread's W lanes: each lane's particle, state and controller, and the
+// work arrays of a step for all lanes (structure of arrays: every loop over
+// the lanes vectorizes). A step is attempted for all lanes at once: column
+// j for every lane until every lane has decided; a lane that decided early
+// rides along.
+template <planetary_system System, class Force, class Removal>
+struct bulirsch_stoer<System, Force, Removal>::run::thread_lanes {
+  using lane_state = typename run::lane_state;
+  run& r;
+  std::atomic<std::size_t>& next;
+  const std::size_t hi;
+  const bs_parts::step_controller<T>& C;
+  const T dir;
+  const std::size_t nobs;
+  // Counted here and stored at the end: the threads' stats sit side by
+  // side in memory, and counting into them directly would bounce their
+  // cache line between the cores at every column.
+  bulirsch_stoer_stats st;
+  workspace ws;
+  // y: the states; yc: the rounding errors of their compensated sums.
+  lane6 y, yc, f0, ynew, start;
+  bs_parts::midpoint_work<T, W> mid;
+  std::array<std::array<lane6, bs_parts::max_columns + 1>, 2> rows;
+  alignas(64) T t[W], H[W], err[W], beta[W];
+  std::array<lane_state, W> lanes;
+  std::size_t live = 0;
+
+  thread_lanes(run& run_, std::atomic<std::size_t>& next_)
+      : r(run_),
+        next(next_),
+        hi(run_.batch.size()),
+        C(run_.bs.control_),
+        dir(run_.t1 >= run_.t0 ? T(1) : T(-1)),
+        nobs(run_.obs_times.size()),
+        ws(run_.eph) {}
+
+  std::size_t take() { return next.fetch_add(1, std::memory_order_relaxed); }
+  T target(std::size_t l) const { return lanes[l].ghost ? r.obs_times[lanes[l].next_obs] : r.t1; }
+  void rhs(const T* times, const lane6& state, lane6& deriv) { r.bs.rhs(r.eph, times, beta, state, deriv, ws); }
+
+  // Lane l is at observed time next_obs: its state recorded.
+  void record(std::size_t l) {
+    const std::size_t slot = lanes[l].next_obs * hi + lanes[l].index;
+    for (int q = 0; q < 3; ++q) r.obs_state[slot].r[q] = y.c[q][l], r.obs_state[slot].v[q] = y.c[q + 3][l];
+    r.seen[slot] = 1;
+    ++lanes[l].next_obs;
+  }
+
+  // Puts particle i into lane l (state, time t0, initial step and order).
+  void load(std::size_t l, std::size_t i) {
+    const auto s = r.batch.state(i);
+    for (int q = 0; q < 3; ++q) start.c[q][l] = s.r[q], start.c[q + 3][l] = s.v[q];
+    for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l], yc.c[q][l] = T(0);
+    t[l] = r.t0;
+    beta[l] = r.batch.beta()[i];
+    // Initial step: a small fraction of the local dynamical time r / v.
+    H[l] = dir * std::min(std::abs(r.t1 - r.t0), T(0.01) * s.r.norm() / std::max(s.v.norm(), T(1e-300)));
+    lanes[l] = lane_state{};
+    lanes[l].live = true, lanes[l].index = i, lanes[l].ctl.k = C.first_column();
+    while (lanes[l].next_obs < nobs && r.obs_times[lanes[l].next_obs] == r.t0) record(l);
+  }
+
+  // Ends lane l's particle; the next one takes the lane, or the lane idles
+  // on its particle's start state (finite, harmless) until all are done.
+  void retire(std::size_t l) {
+    particle_result& res = r.res[lanes[l].index];
+    for (int q = 0; q < 3; ++q) res.state.r[q] = y.c[q][l], res.state.v[q] = y.c[q + 3][l];
+    if (res.cause == removal_cause::none) res.t = t[l];
+    if (const std::size_t i = take(); i < hi) {
+      load(l, i);
+    } else {
+      lanes[l].live = false, --live;
       for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l], yc.c[q][l] = T(0);
-      t[l] = t0;
-      beta[l] = batch.beta()[i];
-      // Initial step: a small fraction of the local dynamical time r / v.
-      H[l] = dir * std::min(std::abs(t1 - t0), T(0.01) * s.r.norm() / std::max(s.v.norm(), T(1e-300)));
-      lanes[l] = lane_state{};
-      lanes[l].live = true, lanes[l].index = i, lanes[l].ctl.k = C.first_column();
-      while (lanes[l].next_obs < nobs && obs_times[lanes[l].next_obs] == t0) record(l);
-    };
-    // Ends lane l's particle; the next one takes the lane, or the lane idles
-    // on its particle's start state (finite, harmless) until all are done.
-    auto retire = [&](std::size_t l) {
-      particle_result& r = res[lanes[l].index];
-      for (int q = 0; q < 3; ++q) r.state.r[q] = y.c[q][l], r.state.v[q] = y.c[q + 3][l];
-      if (r.cause == removal_cause::none) r.t = t[l];
-      if (const std::size_t i = take(); i < hi) {
-        load(l, i);
-      } else {
-        lanes[l].live = false, --live;
-        for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l], yc.c[q][l] = T(0);
-        t[l] = t0;
-      }
-    };
-    auto enter_ghost = [&](std::size_t l) {
-      lane_state& s = lanes[l];
-      for (int q = 0; q < 6; ++q) s.saved_y[std::size_t(q)] = y.c[q][l], s.saved_yc[std::size_t(q)] = yc.c[q][l];
-      s.saved_t = t[l], s.saved_H = H[l], s.saved_ctl = s.ctl;
-      s.ghost = true;
-    };
-    auto leave_ghost = [&](std::size_t l) {
-      lane_state& s = lanes[l];
-      for (int q = 0; q < 6; ++q) y.c[q][l] = s.saved_y[std::size_t(q)], yc.c[q][l] = s.saved_yc[std::size_t(q)];
-      t[l] = s.saved_t, H[l] = s.saved_H, s.ctl = s.saved_ctl;
-      s.ghost = false;
-    };
+      t[l] = r.t0;
+    }
+  }
 
+  // A lane reaching an observed time inside its step first integrates a
+  // copy (ghost) of its state there; its own state waits.
+  void enter_ghost(std::size_t l) {
+    lane_state& s = lanes[l];
+    for (int q = 0; q < 6; ++q) s.saved_y[std::size_t(q)] = y.c[q][l], s.saved_yc[std::size_t(q)] = yc.c[q][l];
+    s.saved_t = t[l], s.saved_H = H[l], s.saved_ctl = s.ctl;
+    s.ghost = true;
+  }
+  void leave_ghost(std::size_t l) {
+    lane_state& s = lanes[l];
+    for (int q = 0; q < 6; ++q) y.c[q][l] = s.saved_y[std::size_t(q)], yc.c[q][l] = s.saved_yc[std::size_t(q)];
+    t[l] = s.saved_t, H[l] = s.saved_H, s.ctl = s.saved_ctl;
+    s.ghost = false;
+  }
+
+  // The first particles into the lanes; false if the other threads took
+  // every particle. Fewer particles than lanes: the rest idle on copies of lane 0.
+  bool fill() {
     for (std::size_t l = 0; l < W; ++l)
       if (const std::size_t i = take(); i < hi) load(l, i), ++live;
-    if (live == 0) {
-      out = st;
-      return;  // the other threads took every particle
-    }
-    for (std::size_t l = live; l < W; ++l) {  // fewer particles than lanes: idle copies of lane 0
+    if (live == 0) return false;
+    for (std::size_t l = live; l < W; ++l) {
       for (int q = 0; q < 6; ++q) y.c[q][l] = start.c[q][l] = start.c[q][0], yc.c[q][l] = T(0);
       t[l] = t[0], H[l] = H[0], beta[l] = beta[0];
     }
-    auto rhs = [&](const T* times, const lane6& state, lane6& deriv) { bs.rhs(eph, times, beta, state, deriv, ws); };
+    return true;
+  }
+
+  void integrate() {
     while (live > 0) {
-      // Before the step: an observed time inside it is reached first by a ghost.
       std::size_t pending = 0, pending_ghost = 0;
-      for (std::size_t l = 0; l < W; ++l) {
-        lane_state& s = lanes[l];
-        if (s.live && !s.ghost && s.next_obs < nobs && dir * (t[l] + H[l] - obs_times[s.next_obs]) > T(0) &&
-            obs_times[s.next_obs] != t1)
-          enter_ghost(l);
-        s.clipped = dir * (t[l] + H[l] - target(l)) >= T(0);
-        if (s.clipped) H[l] = target(l) - t[l];
-        s.ctl.d = s.live ? bs_parts::decision::pending : bs_parts::decision::rejected;
-        pending += s.live && !s.ghost, pending_ghost += s.live && s.ghost;
-        if (s.live && ++s.steps > bs.opt_.max_steps)
-          throw numerical_failure("bulirsch_stoer: more than max_steps steps for particle " +
-                                  std::to_string(batch.id(s.index)));
-      }
+      prepare_step(pending, pending_ghost);
       rhs(t, y, f0);
       st.rhs += pending, st.observation_rhs += pending_ghost, st.lane_evaluations += W;
-      std::size_t undecided = pending + pending_ghost;
-      for (int j = 0; undecided > 0; ++j) {
-        // Column j: the modified midpoint with n_j substeps, then the tableau.
-        const int nj = C.seq.n[std::size_t(j)];
-        auto& cur = rows[std::size_t(j & 1)];
-        const auto& prev = rows[std::size_t((j + 1) & 1)];
-        cur[0] = bs_parts::modified_midpoint<W>(t, H, nj, y, f0, rhs, mid);
-        st.rhs += pending * std::uint64_t(nj - 1), st.observation_rhs += pending_ghost * std::uint64_t(nj - 1);
-        st.lane_evaluations += W * std::uint64_t(nj - 1);
-        bs_parts::extrapolate<W>(j, C.seq, cur, prev);
-        if (j == 0) continue;
-        bs_parts::error_norm<W>(bs.opt_.eps_rel, bs.opt_.eps_abs, y.data(), cur[std::size_t(j)].data(),
-                                cur[std::size_t(j - 1)].data(), err);
-        // The controller, lane by lane.
-        for (std::size_t l = 0; l < W; ++l) {
-          lane_state& s = lanes[l];
-          if (s.ctl.d != bs_parts::decision::pending) continue;
-          C.observe(s.ctl, j, err[l]);
-          if (s.ctl.d == bs_parts::decision::pending) continue;
-          --undecided;
-          (s.ghost ? pending_ghost : pending) -= 1;
-          if (s.ctl.d == bs_parts::decision::accepted)
-            for (int q = 0; q < 6; ++q) ynew.c[q][l] = cur[std::size_t(j)].c[q][l];
-        }
-      }
-      // Each lane's outcome: the new time, step and order, or the retry.
+      columns(pending, pending_ghost);
+      for (std::size_t l = 0; l < W; ++l)
+        if (lanes[l].live) conclude(l);
+    }
+  }
+
+  // Before the step: an observed time inside it is reached first by a
+  // ghost; steps clipped at each lane's target; the lanes that decide.
+  void prepare_step(std::size_t& pending, std::size_t& pending_ghost) {
+    for (std::size_t l = 0; l < W; ++l) {
+      lane_state& s = lanes[l];
+      if (s.live && !s.ghost && s.next_obs < nobs && dir * (t[l] + H[l] - r.obs_times[s.next_obs]) > T(0) &&
+          r.obs_times[s.next_obs] != r.t1)
+        enter_ghost(l);
+      s.clipped = dir * (t[l] + H[l] - target(l)) >= T(0);
+      if (s.clipped) H[l] = target(l) - t[l];
+      s.ctl.d = s.live ? bs_parts::decision::pending : bs_parts::decision::rejected;
+      pending += s.live && !s.ghost, pending_ghost += s.live && s.ghost;
+      if (s.live && ++s.steps > r.bs.opt_.max_steps)
+        throw numerical_failure("bulirsch_stoer: more than max_steps steps for particle " +
+                                std::to_string(r.batch.id(s.index)));
+    }
+  }
+
+  // Columns j = 0, 1, ...: the modified midpoint with n_j substeps, the
+  // tableau, the error norm, and the controller lane by lane, until every
+  // lane has decided (accepted lanes' values into ynew).
+  void columns(std::size_t pending, std::size_t pending_ghost) {
+    std::size_t undecided = pending + pending_ghost;
+    auto derivative = [this](const T* times, const lane6& state, lane6& deriv) { rhs(times, state, deriv); };
+    for (int j = 0; undecided > 0; ++j) {
+      const int nj = C.seq.n[std::size_t(j)];
+      auto& cur = rows[std::size_t(j & 1)];
+      const auto& prev = rows[std::size_t((j + 1) & 1)];
+      cur[0] = bs_parts::modified_midpoint<W>(t, H, nj, y, f0, derivative, mid);
+      st.rhs += pending * std::uint64_t(nj - 1), st.observation_rhs += pending_ghost * std::uint64_t(nj - 1);
+      st.lane_evaluations += W * std::uint64_t(nj - 1);
+      bs_parts::extrapolate<W>(j, C.seq, cur, prev);
+      if (j == 0) continue;
+      bs_parts::error_norm<W>(r.bs.opt_.eps_rel, r.bs.opt_.eps_abs, y.data(), cur[std::size_t(j)].data(),
+                              cur[std::size_t(j - 1)].data(), err);
       for (std::size_t l = 0; l < W; ++l) {
         lane_state& s = lanes[l];
-        if (!s.live) continue;
-        if (s.ctl.d == bs_parts::decision::rejected) {
-          ++(s.ghost ? st.observation_steps : st.rejected);
-          H[l] = C.retry_step(s.ctl, H[l]);
-          if (std::abs(H[l]) < T(1e-14) * std::max(std::abs(t[l]), T(1)))
-            throw numerical_failure("bulirsch_stoer: step size underflow for particle " +
-                                    std::to_string(batch.id(s.index)) + " at t = " + detail::format_value(t[l]));
-          continue;
-        }
-        ++(s.ghost ? st.observation_steps : st.accepted);
-        t[l] = s.clipped ? target(l) : t[l] + H[l];
-        for (int q = 0; q < 6; ++q) bs_parts::compensated_add(y.c[q][l], yc.c[q][l], ynew.c[q][l]);
-        H[l] = C.next_step(s.ctl, H[l]);
-        if (s.ghost) {
-          if (s.clipped) {  // at the observed time: record, then back to the particle's own step
-            record(l);
-            leave_ghost(l);
-          }
-          continue;
-        }
-        while (s.next_obs < nobs && obs_times[s.next_obs] == t[l]) record(l);
-        if constexpr (!std::is_same_v<Removal, no_removal>) {
-          eph.field_at(t[l], ws.field);
-          removal_cause cause = removal_cause::none;
-          std::int32_t body = -1;
-          bs.removal_.flag(
-              ws.field.view(t[l]),
-              particle_view<T>{&y.c[0][l], &y.c[1][l], &y.c[2][l], &y.c[3][l], &y.c[4][l], &y.c[5][l], &beta[l], 1},
-              &cause, &body);
-          if (cause != removal_cause::none) {
-            particle_result& r = res[s.index];
-            r.cause = cause, r.body = body, r.t = t[l];
-            retire(l);
-            continue;
-          }
-        }
-        if (s.clipped) retire(l);
+        if (s.ctl.d != bs_parts::decision::pending) continue;
+        C.observe(s.ctl, j, err[l]);
+        if (s.ctl.d == bs_parts::decision::pending) continue;
+        --undecided;
+        (s.ghost ? pending_ghost : pending) -= 1;
+        if (s.ctl.d == bs_parts::decision::accepted)
+          for (int q = 0; q < 6; ++q) ynew.c[q][l] = cur[std::size_t(j)].c[q][l];
       }
     }
-    out = st;
+  }
+
+  // Live lane l's outcome: the retry of a rejected step, or the new time,
+  // state, step and order; then the observations, removal and end.
+  void conclude(std::size_t l) {
+    lane_state& s = lanes[l];
+    if (s.ctl.d == bs_parts::decision::rejected) {
+      ++(s.ghost ? st.observation_steps : st.rejected);
+      H[l] = C.retry_step(s.ctl, H[l]);
+      if (std::abs(H[l]) < T(1e-14) * std::max(std::abs(t[l]), T(1)))
+        throw numerical_failure("bulirsch_stoer: step size underflow for particle " +
+                                std::to_string(r.batch.id(s.index)) + " at t = " + detail::format_value(t[l]));
+      return;
+    }
+    ++(s.ghost ? st.observation_steps : st.accepted);
+    t[l] = s.clipped ? target(l) : t[l] + H[l];
+    for (int q = 0; q < 6; ++q) bs_parts::compensated_add(y.c[q][l], yc.c[q][l], ynew.c[q][l]);
+    H[l] = C.next_step(s.ctl, H[l]);
+    if (s.ghost) {
+      if (s.clipped) {  // at the observed time: record, then back to the particle's own step
+        record(l);
+        leave_ghost(l);
+      }
+      return;
+    }
+    while (s.next_obs < nobs && r.obs_times[s.next_obs] == t[l]) record(l);
+    if (removed(l)) return;
+    if (s.clipped) retire(l);
+  }
+
+  // The removal rules for lane l after its accepted step; a removed
+  // particle is recorded and retired.
+  bool removed(std::size_t l) {
+    if constexpr (std::is_same_v<Removal, no_removal>) {
+      (void)l;
+      return false;
+    } else {
+      r.eph.field_at(t[l], ws.field);
+      removal_cause cause = removal_cause::none;
+      std::int32_t body = -1;
+      r.bs.removal_.flag(
+          ws.field.view(t[l]),
+          particle_view<T>{&y.c[0][l], &y.c[1][l], &y.c[2][l], &y.c[3][l], &y.c[4][l], &y.c[5][l], &beta[l], 1}, &cause,
+          &body);
+      if (cause == removal_cause::none) return false;
+      particle_result& res = r.res[lanes[l].index];
+      res.cause = cause, res.body = body, res.t = t[l];
+      retire(l);
+      return true;
+    }
   }
 };
 

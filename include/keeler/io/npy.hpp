@@ -104,6 +104,85 @@ inline std::pair<std::size_t, std::size_t> npy_preamble(std::string_view bytes, 
   return {pre, hlen};
 }
 
+/// A reader of the header's dict literal, position i in h; every error
+/// names the file and what was expected.
+struct npy_header_reader {
+  std::string_view h;
+  const std::string& path;
+  std::size_t i = 0;
+
+  void skip() {
+    while (i < h.size() && (h[i] == ' ' || h[i] == '\t' || h[i] == '\n')) ++i;
+  }
+  bool at(char c) const { return i < h.size() && h[i] == c; }
+  void expect(char c, const char* what) {
+    skip();
+    if (!at(c)) npy_fail(path, std::string("malformed header: expected ") + what);
+    ++i;
+  }
+  std::string quoted(const char* what) {
+    skip();
+    if (!at('\'') && !at('"')) npy_fail(path, std::string("malformed header: expected ") + what);
+    const char q = h[i++];
+    const std::size_t b = i;
+    while (i < h.size() && h[i] != q) ++i;
+    if (i >= h.size()) npy_fail(path, std::string("malformed header: unterminated ") + what);
+    return std::string(h.substr(b, i++ - b));
+  }
+  // fortran_order's value: only False (C order) is read.
+  void c_order() {
+    if (h.substr(i, 5) == "False")
+      i += 5;
+    else if (h.substr(i, 4) == "True")
+      npy_fail(path, "is Fortran-ordered; only C order is read");
+    else
+      npy_fail(path, "malformed header: fortran_order is not True or False");
+  }
+  // One dimension of the shape: a non-negative integer that fits.
+  std::size_t dimension() {
+    if (i >= h.size() || h[i] < '0' || h[i] > '9')
+      npy_fail(path, "malformed shape: dimensions must be non-negative integers");
+    std::size_t d = 0;
+    while (i < h.size() && h[i] >= '0' && h[i] <= '9') {
+      const std::size_t digit = std::size_t(h[i++] - '0');
+      if (d > (std::numeric_limits<std::size_t>::max() - digit) / 10) npy_fail(path, "shape dimension overflows");
+      d = d * 10 + digit;
+    }
+    return d;
+  }
+  // The shape tuple, "(" dims ")".
+  std::vector<std::size_t> shape() {
+    std::vector<std::size_t> out;
+    expect('(', "'(' opening the shape");
+    for (;;) {
+      skip();
+      if (at(')')) {
+        ++i;
+        return out;
+      }
+      out.push_back(dimension());
+      skip();
+      if (at(','))
+        ++i;
+      else if (!at(')'))
+        npy_fail(path, "malformed shape: expected ',' or ')'");
+    }
+  }
+};
+
+/// The element count of a shape, refused if it or its bytes overflow.
+template <class T>
+std::size_t npy_element_count(const std::vector<std::size_t>& shape, const std::string& path) {
+  std::size_t count = 1;
+  for (const std::size_t d : shape) {
+    if (d != 0 && count > std::numeric_limits<std::size_t>::max() / d)
+      npy_fail(path, "shape's element count overflows");
+    count *= d;
+  }
+  if (count > std::numeric_limits<std::size_t>::max() / sizeof(T)) npy_fail(path, "shape's byte count overflows");
+  return count;
+}
+
 /// The layout from the header text (the dict literal), checked against T
 /// and the file's size.
 template <class T>
@@ -112,105 +191,52 @@ npy_layout npy_parse_header(std::string_view h, std::size_t offset, std::uint64_
   for (const char c : h)
     if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t')
       npy_fail(path, "header has a control character");
-  std::size_t i = 0;
-  auto skip = [&] {
-    while (i < h.size() && (h[i] == ' ' || h[i] == '\t' || h[i] == '\n')) ++i;
-  };
-  auto expect = [&](char c, const char* what) {
-    skip();
-    if (i >= h.size() || h[i] != c) npy_fail(path, std::string("malformed header: expected ") + what);
-    ++i;
-  };
-  auto quoted = [&](const char* what) {
-    skip();
-    if (i >= h.size() || (h[i] != '\'' && h[i] != '"'))
-      npy_fail(path, std::string("malformed header: expected ") + what);
-    const char q = h[i++];
-    const std::size_t b = i;
-    while (i < h.size() && h[i] != q) ++i;
-    if (i >= h.size()) npy_fail(path, std::string("malformed header: unterminated ") + what);
-    return std::string(h.substr(b, i++ - b));
-  };
+  npy_header_reader in{h, path};
   npy_layout out;
   out.offset = offset;
   bool have_descr = false, have_order = false, have_shape = false;
-  expect('{', "'{'");
+  in.expect('{', "'{'");
   for (;;) {
-    skip();
-    if (i < h.size() && h[i] == '}') {
-      ++i;
+    in.skip();
+    if (in.at('}')) {
+      ++in.i;
       break;
     }
-    const std::string key = quoted("a key");
-    expect(':', "':'");
-    skip();
+    const std::string key = in.quoted("a key");
+    in.expect(':', "':'");
+    in.skip();
     if (key == "descr") {
       if (have_descr) npy_fail(path, "header repeats 'descr'");
-      const std::string d = quoted("the descr string");
+      const std::string d = in.quoted("the descr string");
       if (d != npy_descr<T>()) npy_fail(path, "holds dtype '" + d + "', expected '" + npy_descr<T>() + "'");
       have_descr = true;
     } else if (key == "fortran_order") {
       if (have_order) npy_fail(path, "header repeats 'fortran_order'");
-      if (h.substr(i, 5) == "False")
-        i += 5;
-      else if (h.substr(i, 4) == "True")
-        npy_fail(path, "is Fortran-ordered; only C order is read");
-      else
-        npy_fail(path, "malformed header: fortran_order is not True or False");
+      in.c_order();
       have_order = true;
     } else if (key == "shape") {
       if (have_shape) npy_fail(path, "header repeats 'shape'");
-      expect('(', "'(' opening the shape");
-      for (;;) {
-        skip();
-        if (i < h.size() && h[i] == ')') {
-          ++i;
-          break;
-        }
-        if (i >= h.size() || h[i] < '0' || h[i] > '9')
-          npy_fail(path, "malformed shape: dimensions must be non-negative integers");
-        std::size_t d = 0;
-        while (i < h.size() && h[i] >= '0' && h[i] <= '9') {
-          const std::size_t digit = std::size_t(h[i++] - '0');
-          if (d > (std::numeric_limits<std::size_t>::max() - digit) / 10) npy_fail(path, "shape dimension overflows");
-          d = d * 10 + digit;
-        }
-        out.shape.push_back(d);
-        skip();
-        if (i < h.size() && h[i] == ',')
-          ++i;
-        else if (i < h.size() && h[i] == ')')
-          continue;
-        else
-          npy_fail(path, "malformed shape: expected ',' or ')'");
-      }
+      out.shape = in.shape();
       have_shape = true;
     } else {
       npy_fail(path, "header has an unknown key '" + key + "'");
     }
-    skip();
-    if (i < h.size() && h[i] == ',') ++i;
+    in.skip();
+    if (in.at(',')) ++in.i;
   }
-  skip();
-  if (i != h.size()) npy_fail(path, "header has text after its closing '}'");
+  in.skip();
+  if (in.i != h.size()) npy_fail(path, "header has text after its closing '}'");
   if (!have_descr || !have_order || !have_shape)
     npy_fail(path, std::string("header has no '") +
                        (!have_descr   ? "descr"
                         : !have_order ? "fortran_order"
                                       : "shape") +
                        "'");
-  std::size_t count = 1;
-  for (const std::size_t d : out.shape) {
-    if (d != 0 && count > std::numeric_limits<std::size_t>::max() / d)
-      npy_fail(path, "shape's element count overflows");
-    count *= d;
-  }
-  if (count > std::numeric_limits<std::size_t>::max() / sizeof(T)) npy_fail(path, "shape's byte count overflows");
-  out.count = count;
+  out.count = npy_element_count<T>(out.shape, path);
   const std::uint64_t data_bytes = file_size - offset;
-  if (std::uint64_t(count) * sizeof(T) != data_bytes)
-    npy_fail(path, "the shape promises " + std::to_string(count) + " elements (" +
-                       std::to_string(std::uint64_t(count) * sizeof(T)) + " bytes), the file holds " +
+  if (std::uint64_t(out.count) * sizeof(T) != data_bytes)
+    npy_fail(path, "the shape promises " + std::to_string(out.count) + " elements (" +
+                       std::to_string(std::uint64_t(out.count) * sizeof(T)) + " bytes), the file holds " +
                        std::to_string(data_bytes) + " bytes of data");
   return out;
 }
