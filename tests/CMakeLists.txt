@@ -14,6 +14,7 @@ add_executable(keeler_tests
   core/anomaly.test.cpp
   core/elements.test.cpp
   core/kepler_drift.test.cpp
+  core/instruction_set.test.cpp
   parallel/thread_pool.test.cpp
   forces/force.test.cpp
   forces/point_mass_gravity.test.cpp
@@ -198,13 +199,15 @@ set_tests_properties(kepler_sweep_1e6 PROPERTIES TIMEOUT 600)
 
 # The hot loops vectorize for AVX2 (x86-64-v3) and for AVX-512 (x86-64-v4),
 # whatever this build's own -march: each loop marked "// vectorizes:" in
-# these headers must be in the compiler's vectorization report.
-foreach(march x86-64-v3 x86-64-v4)
+# these headers must be in the compiler's vectorization report; without any
+# -march ("default"), in the AVX2 and AVX-512 versions the run-time dispatch
+# chooses from.
+foreach(march default x86-64-v3 x86-64-v4)
   add_test(NAME vectorize_${march}
     COMMAND ${CMAKE_COMMAND} -D CXX=${CMAKE_CXX_COMPILER} -D MARCH=${march}
             -D SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/vectorize/kernels.cpp
             -D ROOT=${PROJECT_SOURCE_DIR}/include
-            -D "HEADERS=keeler/core/kepler_drift.hpp;keeler/forces/point_mass_gravity.hpp;keeler/integrate/removal.hpp;keeler/systems/fixed_orbits.hpp;keeler/systems/planet_ephemeris.hpp;keeler/forces/force.hpp"
+            -D "HEADERS=keeler/core/kepler_drift.hpp;keeler/forces/point_mass_gravity.hpp;keeler/integrate/removal.hpp;keeler/systems/fixed_orbits.hpp;keeler/systems/planet_ephemeris.hpp;keeler/forces/force.hpp;keeler/integrate/wisdom_holman.hpp"
             -D "INCLUDES=$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;>;${Boost_INCLUDE_DIRS}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/vectorize/check.cmake)
   set_tests_properties(vectorize_${march} PROPERTIES LABELS build)

@@ -8,6 +8,7 @@
 #include <keeler/core/constants.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/instruction_set.hpp>
 #include <keeler/core/kepler_drift.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/core/random.hpp>

@@ -194,6 +194,119 @@ TEST_CASE("drift matches analytic propagation for hyperbolas", "[kepler_drift]")
   CHECK(worst < 4096);
 }
 
+TEST_CASE("the universal-variable lanes' Stumpff series are c2 and c3 to round-off",
+          "[kepler_drift][universal_lanes]") {
+  // c2 = (1 - cos sqrt z) / z, c3 = (sqrt z - sin sqrt z) / z^1.5 for z > 0,
+  // the cosh/sinh forms for z < 0, in long double, over the kernel's range
+  // |z| < 4. With X = 1, r0 = eta0 = dt = 0 and zeta0 = 1 the terms give
+  // G2 = c2 and F = G3 = c3.
+  using L = long double;
+  double worst = 0;
+  for (int k = -400; k <= 400; ++k) {
+    const double zz = 4.0 * k / 401.0;
+    if (zz == 0) continue;
+    const auto t = keeler::detail::universal_lane_terms(1.0, zz, 0.0, 0.0, 1.0, 0.0);
+    const L s = std::sqrt(std::abs(L(zz)));
+    const L c2 = zz > 0 ? (1 - std::cos(s)) / L(zz) : (std::cosh(s) - 1) / -L(zz);
+    const L c3 = zz > 0 ? (s - std::sin(s)) / (L(zz) * s) : (std::sinh(s) - s) / (-L(zz) * s);
+    worst = std::max({worst, double(std::abs(t.g2 - c2) / c2), double(std::abs(t.F - c3) / c3)});
+  }
+  INFO("worst relative error " << worst / eps<double> << " eps");
+  CHECK(worst < 8 * eps<double>);
+}
+
+TEST_CASE("unbound and eccentric particles drift in the universal-variable lanes, to round-off",
+          "[kepler_drift][universal_lanes]") {
+  // The particles a Wisdom-Holman run leaves the elliptic kernel: hyperbolas
+  // (e 1.0001 to 30), near-parabolas and e >= 0.7 ellipses, periapsis 30 to
+  // 3000 au, over one 15000 d step, against the analytic orbit in long
+  // double. None may need the scalar solver, and each must be as exact as
+  // the scalar solver's (measured below) allows.
+  std::mt19937_64 rng(41);
+  keeler_test::uniform_real u01(0, 1);
+  const double dt = 15000 / 365.25;
+  keeler::particle_batch<> batch;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    const double q = std::pow(10.0, 1.5 + 2 * u01(rng));  // periapsis 30 .. 3000 au
+    const int kind = int(k % 3);
+    const double e = kind == 0   ? 1 + std::pow(10.0, -4 + 5.5 * u01(rng))
+                     : kind == 1 ? 1 + 1e-6 * (2 * u01(rng) - 1)
+                                 : 0.7 + 0.29 * u01(rng);
+    const double f_max = e > 1 ? 0.8 * std::acos(-1 / e) : 2.5;
+    const orbital_elements<> el{
+        q / (1 - e), e, pi * u01(rng), 2 * pi * u01(rng), 2 * pi * u01(rng), f_max * (2 * u01(rng) - 1)};
+    const auto s0 = keeler::state_from_elements(el, gm_star);
+    // The regime a Wisdom-Holman step resolves: the step's path is short
+    // against the distance (a flyby that crosses periapsis within one step
+    // is for the scalar solver).
+    if (s0.v.norm() * dt < 0.2 * s0.r.norm()) batch.push_back(k, s0);
+  }
+  REQUIRE(batch.size() > 1000);
+  const auto start = batch;
+  const auto rep = keeler::kepler_drift(batch, dt, gm_star);
+  REQUIRE(rep.ok());
+  CHECK(rep.universal == batch.size());
+  CHECK(rep.universal_scalar == 0);
+  // Against the analytic orbit where it is well conditioned (|e - 1| >
+  // 1e-3: the long-double elements of a near-parabola hold too few digits),
+  // and against the scalar solver (Laguerre's method on the closed-form
+  // Stumpff functions, another algorithm) everywhere.
+  double worst_analytic = 0, worst_solver = 0;
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const auto s0 = start.state(i);
+    const auto el = keeler::elements_from_state(s0, gm_star);
+    auto by_solver = s0;
+    REQUIRE(keeler::detail::drift_universal(by_solver.r, by_solver.v, dt, gm_star).ok());
+    worst_solver = std::max({worst_solver, rel_err(batch.position(i), by_solver.r) / eps<double>,
+                             rel_err(batch.velocity(i), by_solver.v) / eps<double>});
+    if (std::abs(el.e - 1) < 1e-3) continue;
+    const auto ref = el.e > 1 ? analytic_hyperbolic(s0, dt, gm_star) : analytic(s0, dt, gm_star);
+    worst_analytic = std::max(worst_analytic, rel_err(batch.position(i), ref.r) / eps<double>);
+  }
+  INFO("worst |dr|/r against the analytic orbit " << worst_analytic << " eps, against the scalar solver "
+                                                  << worst_solver << " eps");
+  CHECK(worst_analytic < 64);
+  CHECK(worst_solver < 16);
+}
+
+TEST_CASE("unbound lanes give the same bits alone, in place among bound ones and gathered",
+          "[kepler_drift][universal_lanes]") {
+  // Three paths for the same 256 unbound particles: a block of them alone
+  // (no elliptic kernel at all, the universal lanes in place), a third of
+  // each block (the elliptic kernel, then the universal lanes in place over
+  // the block) and an eighth (gathered into 32-lane blocks). A lane's
+  // result must not depend on which.
+  const auto bound = anchors_batch(2000, 42);
+  keeler::particle_batch<> unbound;
+  for (std::size_t i = 0; i < 256; ++i) unbound.push_back(1000 + i, {bound.position(i), 1.6 * bound.velocity(i)});
+  auto interleave = [&](std::size_t bound_per_unbound) {
+    keeler::particle_batch<> mixed;
+    for (std::size_t i = 0; i < 256; ++i) {
+      for (std::size_t j = 0; j < bound_per_unbound; ++j) mixed.push_back(bound, bound_per_unbound * i + j);
+      mixed.push_back(unbound, i);
+    }
+    return mixed;
+  };
+  const double dt = 15000 / 365.25;
+  auto alone = unbound;
+  const auto rep_alone = keeler::kepler_drift(alone, dt, gm_star);
+  REQUIRE(rep_alone.ok());
+  CHECK(rep_alone.universal == 256);
+  for (const std::size_t per : {2u, 7u}) {
+    auto mixed = interleave(per);
+    const auto rep = keeler::kepler_drift(mixed, dt, gm_star);
+    REQUIRE(rep.ok());
+    CHECK(rep.universal == 256);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < 256; ++i) {
+      const std::size_t at = (per + 1) * i + per;
+      differ += mixed.position(at) != alone.position(i) || mixed.velocity(at) != alone.velocity(i);
+    }
+    INFO(per << " bound particles per unbound one");
+    CHECK(differ == 0);
+  }
+}
+
 TEST_CASE("drift(dt) then drift(-dt) returns to the start", "[kepler_drift]") {
   std::mt19937_64 rng(23);
   keeler_test::uniform_real u01(0, 1);

@@ -68,6 +68,10 @@ TEST_CASE("a checkpointed Wisdom-Holman run resumed after interruptions is bitwi
   const auto again = run(dir, std::size_t(-1));
   CHECK(again.chunks_run == 0);
   CHECK(again.particles.size() == whole.particles.size());
+  // The checkpoint records the instruction set the run used.
+  auto c = *keeler::read_checkpoint(dir);
+  const double level = double(int(keeler::effective_instruction_set()));
+  CHECK(c.at("instruction_set").data == std::vector<double>{level});
   // Another fingerprint (here the caller's part) is refused, as is a chunk <= 0.
   CHECK_THROWS_AS(run(dir, std::size_t(-1), 43.0), keeler::invalid_input);
   auto wh = make();
@@ -181,4 +185,32 @@ TEST_CASE("Bulirsch-Stoer on integrated planets runs checkpointed and resumes bi
   for (std::size_t i = 0; i < p.size(); ++i) bound.push_back(p.id(i), p.state(i));
   CHECK_THROWS_AS(keeler::run_checkpointed(wh, bound, 0.0, 1200.0, {.dir = dir, .chunk = 400.0}),
                   keeler::invalid_input);
+}
+
+TEST_CASE("a checkpoint written on another instruction set is refused, naming both", "[ensemble]") {
+  // Another level fuses multiply-adds differently: the resumed run would not
+  // be bitwise the one it continues. The stored level is edited here, as if
+  // another machine (or KEELER_INSTRUCTION_SET) had written it.
+  const auto start = anchors::particles(50, 6);
+  const keeler::nbody_planets<> planet(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
+  const double dt = 15000 * keeler::constants::day;
+  const auto dir = fresh("instruction_set");
+  auto run = [&] {
+    keeler::wisdom_holman wh(planet, {.dt = dt});
+    return keeler::run_checkpointed(wh, start, 0.0, 40 * dt, {.dir = dir, .chunk = 10 * dt, .max_chunks = 1});
+  };
+  run();
+  auto c = *keeler::read_checkpoint(dir);
+  const int now = int(keeler::effective_instruction_set());
+  const auto other = keeler::instruction_set((now + 1) % 3);
+  c.arrays["instruction_set"].data = {double(int(other))};
+  keeler::write_checkpoint(dir, c);
+  const std::string other_name(keeler::name(other)), now_name(keeler::name(keeler::instruction_set(now)));
+  CHECK_THROWS_WITH(run(), Catch::Contains("written by a run on " + other_name) &&
+                               Catch::Contains("this one runs on " + now_name) &&
+                               Catch::Contains("KEELER_INSTRUCTION_SET"));
+  // A checkpoint from before levels were recorded is taken as it is.
+  c.arrays.erase("instruction_set");
+  keeler::write_checkpoint(dir, c);
+  CHECK(run().chunks_run == 1);
 }

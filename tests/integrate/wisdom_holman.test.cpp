@@ -257,6 +257,38 @@ TEST_CASE("thread count, chunk size and particle order change nothing", "[wisdom
   for (std::size_t i = 1; i < p4.size(); ++i) CHECK(p4.id(i - 1) < p4.id(i));
 }
 
+TEST_CASE("unbound particles drift in vector lanes; threads and order still change nothing", "[wisdom_holman]") {
+  // Without removal, every third particle made hyperbolic (its velocity
+  // times 1.6): they recede through 300 steps in the universal-variable
+  // lanes, in blocks where they are a third, beside the bound ones.
+  const auto bound = anchors::particles(1200, 7);
+  particle_batch<> start;
+  for (std::size_t i = 0; i < bound.size(); ++i)
+    start.push_back(bound.id(i), bound.position(i), (i % 3 == 0 ? 1.6 : 1.0) * bound.velocity(i));
+  particle_batch<> reversed;
+  for (std::size_t i = start.size(); i-- > 0;) reversed.push_back(start.id(i), start.state(i));
+  const auto pl = anchors::planet();
+  auto run = [&](particle_batch<> p, unsigned threads, std::size_t chunk) {
+    keeler::wisdom_holman wh(planets(anchors::gm_star(), {{anchors::gm_planet(), pl}}),
+                             {.dt = anchors::dt(), .threads = threads, .chunk_particles = chunk});
+    const auto stats = wh.integrate(p, 0, 300 * anchors::dt());
+    return std::pair{p, stats};
+  };
+  const auto [p1, s1] = run(start, 1, 4096);
+  // Every unbound particle, every step, in universal variables; hardly any
+  // on the scalar solver.
+  CHECK(s1.universal_drifts >= 400 * 300);
+  CHECK(s1.scalar_drifts * 1000 < s1.universal_drifts);
+  const auto m1 = by_id(p1);
+  for (const auto& other : {run(reversed, 3, 37).first, run(start, 2, 256).first}) {
+    const auto m = by_id(other);
+    REQUIRE(m.size() == m1.size());
+    std::size_t differ = 0;
+    for (const auto& [id, s] : m1) differ += m.at(id).r != s.r || m.at(id).v != s.v;
+    CHECK(differ == 0);
+  }
+}
+
 TEST_CASE("removal inside the Hill sphere and beyond r_max, with cause and time", "[wisdom_holman]") {
   const auto pl = anchors::planet();
   const double gm_p = anchors::gm_planet(), gm_s = anchors::gm_star();

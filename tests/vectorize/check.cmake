@@ -5,7 +5,16 @@
 # build (x86-64-v3) must vectorize as an AVX-512 one (x86-64-v4) does.
 # -D CXX=... -D SOURCE=... -D MARCH=... -D INCLUDES="a;b" -D ROOT=include dir -D HEADERS="keeler/core/kepler_drift.hpp;..."
 cmake_minimum_required(VERSION 3.25)
-set(flags -std=c++20 -O3 -march=${MARCH} -fno-math-errno -c -o /dev/null)
+# MARCH=default: no -march at all (the compiler's baseline, SSE2), where the
+# loops must still be vectorized, for AVX2 and for AVX-512, in the versions
+# the run-time dispatch picks from (keeler/core/instruction_set.hpp): with
+# GCC each marked loop must be reported with vectors of 32 or 64 bytes, which
+# the baseline cannot make.
+if(MARCH STREQUAL "default")
+  set(flags -std=c++20 -O3 -fno-math-errno -c -o /dev/null)
+else()
+  set(flags -std=c++20 -O3 -march=${MARCH} -fno-math-errno -c -o /dev/null)
+endif()
 foreach(dir IN LISTS INCLUDES)
   if(NOT dir STREQUAL "/usr/include" AND NOT dir STREQUAL "")
     list(APPEND flags -isystem ${dir})
@@ -43,6 +52,9 @@ foreach(h IN LISTS HEADERS)
     set(what "${CMAKE_MATCH_1}")
     math(EXPR found "${found} + 1")
     string(REGEX MATCH "${h}:${n}:[0-9]+: [^\n]*${pattern}[^\n]*" hit "${err}")
+    if(hit AND MARCH STREQUAL "default" AND NOT CXX MATCHES "clang")
+      string(REGEX MATCH "${h}:${n}:[0-9]+: [^\n]*${pattern} using (32|64) byte vectors" hit "${err}")
+    endif()
     if(hit)
       message(STATUS "-march=${MARCH}: ${h}:${n} (${what}): ${hit}")
     else()

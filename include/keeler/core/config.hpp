@@ -22,17 +22,26 @@
   }                          \
   }
 
-/// Tells the compiler that the next loop's iterations are independent (the
-/// batched kernels' lane loops): GCC's ivdep. Clang vectorizes those loops
-/// from their __restrict pointers alone (checked with -Rpass=loop-vectorize:
-/// width 8 with AVX-512), and its assume_safety would turn a loop it cannot
-/// vectorize (under the sanitizers) into a warning, so it gets nothing.
+/// Before the batched Kepler drift's lane loops: their iterations are
+/// independent (GCC's ivdep), and each iteration should hold several
+/// vectors of lanes, so that the kernel's long dependency chain (about 180
+/// operations, six of them divisions or square roots) has independent
+/// chains beside it. GCC gets that from the loop's two-byte flag (a vector
+/// iteration spans as many lanes as a vector of the narrowest type holds:
+/// 16 with AVX2 and with AVX-512, see kepler_drift.hpp's drift_flag); Clang
+/// takes one vector of doubles per iteration and needs interleave_count(4)
+/// (measured: the batched drift 1.9x slower without it, as fast as GCC's
+/// with it). Clang vectorizes these loops from their __restrict pointers
+/// alone, and its assume_safety would turn a loop it cannot vectorize
+/// (under the sanitizers) into a warning, so it gets no ivdep. The loops
+/// run over 32 or 256 lanes, whole multiples of what one iteration holds
+/// (4 x 8 with AVX-512), so none runs a scalar remainder.
 #if defined(__clang__)
-#define KEELER_IVDEP
+#define KEELER_LANE_LOOP _Pragma("clang loop interleave_count(4)")
 #elif defined(__GNUC__)
-#define KEELER_IVDEP _Pragma("GCC ivdep")
+#define KEELER_LANE_LOOP _Pragma("GCC ivdep")
 #else
-#define KEELER_IVDEP
+#define KEELER_LANE_LOOP
 #endif
 
 /// Inlines every call in the function's body, recursively (GCC's and

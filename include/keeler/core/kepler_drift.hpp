@@ -23,7 +23,15 @@
 //    Lanes that are not ellipses with e < 0.7, or whose correction is not
 //    tiny (a long step at moderate e), are flagged and go to the next solver.
 //
-// 2. The universal-variable solver (drift_universal), valid for ellipses,
+// 2. The universal-variable lane kernel (drift_universal_lane), for the
+//    lanes the elliptic kernel leaves: hyperbolas, near-parabolas, e >= 0.7
+//    and far orbits, in the same vector lanes. It solves the universal
+//    equation below by two Halley steps and a Newton check from the series
+//    inverse of its Taylor polynomial, with the Stumpff functions by their
+//    series; it takes every step that covers a short arc (|beta X^2| < 1),
+//    which is every step a Wisdom-Holman map resolves, and hands the rest on.
+//
+// 3. The universal-variable solver (drift_universal), valid for ellipses,
 //    parabolas and hyperbolas alike (Danby 1988 sec. 6.9; Stumpff functions
 //    as in Rein & Tamayo 2015, WHFast). With beta = 2 GM/r0 - v0^2,
 //    eta0 = r0 . v0 and zeta0 = GM - beta r0, it solves
@@ -37,7 +45,7 @@
 //    iterations in all; a solve that does not converge leaves the state
 //    untouched and reports drift_status::not_converged, never a NaN.
 //
-// 3. A hyperbola entered from far out, towards periapsis (|H0| > 1 with dt
+// 4. A hyperbola entered from far out, towards periapsis (|H0| > 1 with dt
 //    carrying H towards 0), goes instead through the absolute hyperbolic
 //    anomaly: H0 = asinh(e sinh H0 / e) with e sinh H0 = r0 . v0 /
 //    sqrt(GM |a|), e = sqrt(1 + h^2 / (GM |a|)), then e sinh H - H =
@@ -50,8 +58,8 @@
 //    absolute form, e sinh H0 is computed once, to eps, and the root H is
 //    small: the end state is as good as its conditioning allows.
 //
-// The scalar kepler_drift runs the same lane kernel as the batch (then the
-// universal solver if the lane is flagged). The compiler may fuse
+// The scalar kepler_drift runs the same lane kernels as the batch (then the
+// universal solver if both flag the lane). The compiler may fuse
 // multiply-adds differently in scalar and vector code, so scalar and batched
 // results agree to about 1 eps of |r| rather than bitwise; within the batch,
 // every particle goes through the same full-width vector loop (see
@@ -64,16 +72,19 @@
 #include <keeler/core/detail/polynomial_sincos.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/instruction_set.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/core/vector.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <span>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -104,10 +115,11 @@ namespace detail {
 /// several times slower (the tests count each).
 inline constexpr int elliptic_fast_iterations = 1;
 /// The revision of the drift's arithmetic, part of the Wisdom-Holman map's
-/// checkpoint fingerprint: 2 since the kernel takes six divisions, two
-/// square roots and one sin/cos per lane (results differ from revision 1
-/// by round-off; CHANGELOG.md lists the revisions).
-inline constexpr int kepler_drift_revision = 2;
+/// checkpoint fingerprint: 3 since the lanes the elliptic kernel leaves go
+/// to the universal-variable lanes before the scalar solver (those
+/// particles' results differ from revision 2 by round-off; CHANGELOG.md
+/// lists the revisions).
+inline constexpr int kepler_drift_revision = 3;
 inline constexpr int elliptic_rescue_iterations = 3;
 
 /// One particle through the elliptic kernel with Iterations Halley steps;
@@ -117,7 +129,8 @@ inline constexpr int elliptic_rescue_iterations = 3;
 /// inline it whole into the lane loop and keep every intermediate in
 /// registers; cut into calls, it would neither vectorize nor read better.
 template <int Iterations, bool Masks = true, class T>
-[[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz, T gm, T dt, T& inv_r) {
+[[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz, T gm, T dt, T& inv_r,
+                                                       bool& candidate) {
   using std::sqrt, std::abs, std::nearbyint;
   constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
   // Divisions and square roots are what a lane's time goes to (docs/
@@ -219,6 +232,7 @@ template <int Iterations, bool Masks = true, class T>
   // square root and a division of its own (garbage where the lane fails).
   inv_r = alpha * inv_F1n;
   const bool ok = elliptic & converged;
+  candidate = elliptic;
   const T nx = f * x + g * vx, ny = f * y + g * vy, nz = f * z + g * vz;
   const T nvx = fdot * x + gdot * vx, nvy = fdot * y + gdot * vy, nvz = fdot * z + gdot * vz;
   // lane_select, not ?: (lane_select.hpp: a conditional store here kept the
@@ -228,11 +242,117 @@ template <int Iterations, bool Masks = true, class T>
   return ok;
 }
 
-/// The lane kernel without the end's 1/r (the compiler drops its product).
+/// The lane kernel without the end's 1/r and whether the lane is an ellipse
+/// with e < 0.7 (the compiler drops what is not used).
 template <int Iterations, bool Masks = true, class T>
 [[gnu::always_inline]] inline bool drift_elliptic_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz, T gm, T dt) {
   T inv_r;
-  return drift_elliptic_lane<Iterations, Masks>(x, y, z, vx, vy, vz, gm, dt, inv_r);
+  bool candidate;
+  return drift_elliptic_lane<Iterations, Masks>(x, y, z, vx, vy, vz, gm, dt, inv_r, candidate);
+}
+
+/// 1/n! for n < N, in T: n! is formed by products of T, exact while its
+/// odd part fits the significand (to 22! in double), then inverted; the
+/// same constants with every compiler.
+template <class T, std::size_t N>
+constexpr std::array<T, N> inverse_factorials() {
+  std::array<T, N> out{};
+  T f = T(1);
+  for (std::size_t n = 0; n < N; ++n) {
+    if (n > 1) f *= T(n);
+    out[n] = T(1) / f;
+  }
+  return out;
+}
+
+/// G1, G2, G0 and the universal equation's F, F', F'' at X, from the
+/// Stumpff series in z = beta X^2 (drift_universal_lane).
+template <class T>
+struct universal_terms {
+  T g1, g2, g0, F, F1, F2, zz;
+};
+template <class T>
+[[gnu::always_inline]] inline universal_terms<T> universal_lane_terms(T X, T beta, T r0, T eta0, T zeta0, T dt) {
+  const T zz = beta * X * X;
+  // c2 = sum (-z)^k / (2k+2)!, c3 = sum (-z)^k / (2k+3)!, k = 0..10, by
+  // Horner's rule in -z (the loop has a constant trip count: the compiler
+  // unrolls it into the lane loop).
+  constexpr auto inv_factorial = inverse_factorials<T, 24>();
+  const T mz = -zz;
+  T c2 = inv_factorial[22], c3 = inv_factorial[23];
+  for (int k = 9; k >= 0; --k) c2 = inv_factorial[2 * k + 2] + mz * c2, c3 = inv_factorial[2 * k + 3] + mz * c3;
+  const T X2 = X * X;
+  const T g1 = X * (T(1) - zz * c3), g2 = X2 * c2, g3 = X2 * X * c3;
+  const T g0 = T(1) - zz * c2;
+  return {g1, g2, g0, r0 * X + eta0 * g2 + zeta0 * g3 - dt, r0 + eta0 * g1 + zeta0 * g2, eta0 * g0 + zeta0 * g1, zz};
+}
+
+/// Halley iterations of the universal-variable lane kernel after its start:
+/// one for every lane the elliptic kernel leaves, three for the few that one
+/// does not finish (long arcs), as the elliptic kernel's two passes.
+inline constexpr int universal_lane_iterations = 1;
+inline constexpr int universal_rescue_iterations = 3;
+
+/// One particle through the universal-variable lane kernel: any conic
+/// (hyperbolas, near-parabolas, e >= 0.7, far orbits) whose step covers a
+/// short arc, |beta X^2| < 4 (beta = 2 GM/r0 - v0^2; for an ellipse, a
+/// change of eccentric anomaly below 2 radians), which is every orbit the
+/// Wisdom-Holman step resolves. It solves r0 X + eta0 G2(X) +
+/// zeta0 G3(X) = dt as drift_universal does, but in straight-line
+/// arithmetic that vectorizes: the Stumpff functions c2, c3 by their series
+/// (11 terms, truncation below 4^11/24! < 7e-18 for |z| < 4), the start from the series
+/// inverse of the quartic Taylor polynomial of the left side (as the
+/// elliptic kernel's: dt/r0 = X + A X^2 + B X^3 + C X^4), Iterations Halley
+/// steps, then a Newton correction dx, accepted when |dx| < 2^-34 |X| (the
+/// error left, dx^2 |F''| / (2 F'), is then round-off) and applied to the
+/// G-functions to first order: three divisions (1/r0, the Halley step, 1/F')
+/// and one square root. Returns false, state
+/// untouched, for a lane that must go to drift_universal: a long arc, a
+/// correction not small, or a result that is not finite; and for a lane not
+/// active (a vector loop over a block whose other lanes are done).
+template <int Iterations, bool Masks = true, class T>
+[[gnu::always_inline]] inline bool drift_universal_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz, T gm, T dt, T& inv_r,
+                                                        bool active = true) {
+  using std::sqrt, std::abs;
+  const T r2 = x * x + y * y + z * z;
+  const T r0 = sqrt(r2);
+  const T inv_r0 = T(1) / r0;
+  const T v2 = vx * vx + vy * vy + vz * vz;
+  const T eta0 = x * vx + y * vy + z * vz;
+  const T beta = T(2) * gm * inv_r0 - v2;
+  const T zeta0 = gm - beta * r0;
+  // The start: w = dt / r0 = X + A X^2 + B X^3 + C X^4 with A = eta0 / (2 r0),
+  // B = zeta0 / (6 r0), C = -eta0 beta / (24 r0), inverted by its series.
+  const T w = dt * inv_r0;
+  const T cA = T(0.5) * eta0 * inv_r0, cB = (T(1) / T(6)) * zeta0 * inv_r0, cC = (T(-1) / T(24)) * eta0 * beta * inv_r0;
+  T X = w * (T(1) + w * (-cA + w * ((T(2) * cA * cA - cB) + w * (T(5) * cA * (cB - cA * cA) - cC))));
+  for (int it = 0; it < Iterations; ++it) {
+    const auto e = universal_lane_terms(X, beta, r0, eta0, zeta0, dt);
+    X += T(-2) * e.F * e.F1 / (T(2) * e.F1 * e.F1 - e.F * e.F2);  // Halley
+  }
+  const auto e = universal_lane_terms(X, beta, r0, eta0, zeta0, dt);
+  const T inv_F1 = T(1) / e.F1;
+  const T dx = -e.F * inv_F1;
+  const bool dx_small = abs(dx) <= T(5.8e-11) * abs(X), arc_short = abs(e.zz) < T(4);
+  const bool converged = dx_small & arc_short & (e.F1 > T(0));
+  // The G-functions and r at X + dx to first order (dG_n/dX = G_(n-1),
+  // dF'/dX = F''); what is left, O(dx^2), is below round-off.
+  const T g1 = e.g1 + dx * e.g0, g2 = e.g2 + dx * e.g1;
+  const T rn = e.F1 + dx * e.F2;                          // r at the end
+  const T inv_rn = inv_F1 * (T(1) - dx * e.F2 * inv_F1);  // 1/r to O(dx^2)
+  const T f = T(1) - gm * g2 * inv_r0;
+  const T g = r0 * g1 + eta0 * g2;
+  const T fdot = -gm * g1 * inv_r0 * inv_rn;
+  const T gdot = T(1) - gm * g2 * inv_rn;
+  inv_r = inv_rn;
+  const T nx = f * x + g * vx, ny = f * y + g * vy, nz = f * z + g * vz;
+  const T nvx = fdot * x + gdot * vx, nvy = fdot * y + gdot * vy, nvz = fdot * z + gdot * vz;
+  const T check = nx + ny + nz + nvx + nvy + nvz;
+  const bool finite = check - check == T(0);  // NOLINT(misc-redundant-expression): false for NaN and infinity
+  const bool ok = converged & (gm > T(0)) & (rn > T(0)) & finite & active;
+  x = lane_select<Masks>(ok, nx, x), y = lane_select<Masks>(ok, ny, y), z = lane_select<Masks>(ok, nz, z);
+  vx = lane_select<Masks>(ok, nvx, vx), vy = lane_select<Masks>(ok, nvy, vy), vz = lane_select<Masks>(ok, nvz, vz);
+  return ok;
 }
 
 /// Universal-variable G-functions G1, G2, G3 at X for energy parameter beta
@@ -449,6 +569,15 @@ template <class T>
   if (detail::drift_elliptic_lane<detail::elliptic_rescue_iterations, false>(r.x(), r.y(), r.z(), v.x(), v.y(), v.z(),
                                                                              GM, dt))
     return {};
+  T inv_r;
+  if (detail::drift_universal_lane<detail::universal_lane_iterations, false>(r.x(), r.y(), r.z(), v.x(), v.y(), v.z(),
+                                                                             GM, dt, inv_r) ||
+      detail::drift_universal_lane<detail::universal_rescue_iterations, false>(r.x(), r.y(), r.z(), v.x(), v.y(), v.z(),
+                                                                               GM, dt, inv_r)) {
+    drift_result res;
+    res.used_universal = true;
+    return res;
+  }
   detail::check_drift_args("kepler_drift", dt, GM);
   detail::check_state("kepler_drift", r, v);
   return detail::drift_universal(r, v, dt, GM);
@@ -462,8 +591,9 @@ template <class T>
 
 /// What a batched drift did.
 struct batch_drift_result {
-  std::size_t universal = 0;        ///< particles handed to the universal solver
-  std::vector<std::size_t> failed;  ///< indices left unchanged (not converged)
+  std::size_t universal = 0;         ///< particles handed to universal variables (vector lanes or the scalar solver)
+  std::size_t universal_scalar = 0;  ///< of those, the ones the scalar solver took
+  std::vector<std::size_t> failed;   ///< indices left unchanged (not converged)
   bool ok() const noexcept { return failed.empty(); }
 };
 
@@ -484,10 +614,14 @@ inline constexpr std::size_t drift_block_lanes = 256;
 /// (32: one iteration of the vectorized loop with AVX-512, two with AVX2).
 /// The same kernel, so a lane's result is the same in either block size.
 inline constexpr std::size_t drift_tail_lanes = 32;
-/// Lanes per block of the rescue pass (three Halley steps): small, so that a
-/// few slow lanes do not cost a whole 256-lane block; every rescued lane goes
-/// through this same 16-lane loop, keeping results independent of order.
-inline constexpr std::size_t drift_rescue_lanes = 16;
+/// Lanes per block of the passes over lanes gathered from across a batch
+/// (the elliptic rescue, the universal-variable lanes and their rescue):
+/// small, so that a few slow lanes do not cost a whole 256-lane block, and
+/// 32, not 16: GCC 12 ran the 16-lane loop twice as slowly per lane, and
+/// Clang's iteration holds 32 lanes with AVX-512 (KEELER_LANE_LOOP). Every
+/// gathered lane goes through the same loop, keeping results independent
+/// of order.
+inline constexpr std::size_t drift_rescue_lanes = 32;
 
 template <class T, std::size_t Lanes = drift_block_lanes>
 struct alignas(64) drift_block {
@@ -506,31 +640,127 @@ struct alignas(64) drift_block {
 /// and few spills, and were fastest.
 using drift_flag = std::uint16_t;
 
-/// The vectorized loop over exactly Lanes lanes starting at the given
-/// pointers; ok[k] says whether lane k converged (else it is unchanged).
-/// With inv_r3, also inv_r3[k] = 1/r^3 at the end of lane k (where it converged).
-template <int Iterations, std::size_t Lanes, class T, class GmOf>
-void drift_lanes(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx, T* __restrict vy,
-                 T* __restrict vz, GmOf gm_of, T dt, drift_flag* __restrict ok, T* __restrict inv_r3) {
-  if (inv_r3) {
-    KEELER_IVDEP
-    for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes with 1/r^3 (tests/vectorize)
-      T ir;
-      ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir);
-      inv_r3[k] = ir * ir * ir;
+/// Lanes gathered from across a batch for a second vectorized pass, in a
+/// block of Lanes (padded with copies of its first lane), with where each
+/// came from.
+template <class T, std::size_t Lanes>
+struct drift_queue {
+  static constexpr std::size_t lanes = Lanes;
+  drift_block<T, Lanes> blk;
+  alignas(64) T inv_r3[Lanes];
+  std::size_t index[Lanes];
+  drift_flag ok[Lanes];
+  std::size_t n = 0;
+
+  bool full() const { return n == Lanes; }
+  void push(std::size_t i, T x, T y, T z, T vx, T vy, T vz, T gm) {
+    blk.x[n] = x, blk.y[n] = y, blk.z[n] = z, blk.vx[n] = vx, blk.vy[n] = vy, blk.vz[n] = vz, blk.gm[n] = gm;
+    index[n++] = i;
+  }
+  void pad() {
+    for (std::size_t k = n; k < Lanes; ++k) {
+      blk.x[k] = blk.x[0], blk.y[k] = blk.y[0], blk.z[k] = blk.z[0];
+      blk.vx[k] = blk.vx[0], blk.vy[k] = blk.vy[0], blk.vz[k] = blk.vz[0], blk.gm[k] = blk.gm[0];
     }
+  }
+};
+
+/// A lane's outcome in the vectorized loops: converged, and (from the
+/// elliptic kernel) whether the lane is an ellipse with e < 0.7, which
+/// decides where a lane the kernel did not finish goes next.
+inline constexpr drift_flag lane_done = 1, lane_elliptic = 2;
+
+/// The elliptic kernel (Universal = false), which sets a lane's flag, or the
+/// universal-variable one, which takes only lanes whose flag is still 0 (not
+/// done, not an ellipse the elliptic kernel can take) and adds lane_done.
+template <bool Universal, int Iterations, class T>
+[[gnu::always_inline]] inline drift_flag drift_lane(T& x, T& y, T& z, T& vx, T& vy, T& vz, T gm, T dt, T& inv_r,
+                                                    drift_flag flag) {
+  if constexpr (Universal) {
+    const bool done = drift_universal_lane<Iterations>(x, y, z, vx, vy, vz, gm, dt, inv_r, flag == 0);
+    return drift_flag(flag | drift_flag(done));
   } else {
-    KEELER_IVDEP
-    for (std::size_t k = 0; k < Lanes; ++k)  // vectorizes: drift lanes (tests/vectorize)
-      ok[k] = drift_elliptic_lane<Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt);
+    bool elliptic;
+    const bool done = drift_elliptic_lane<Iterations>(x, y, z, vx, vy, vz, gm, dt, inv_r, elliptic);
+    return drift_flag(drift_flag(done) | drift_flag(drift_flag(elliptic) << 1));
   }
 }
 
-/// Whether all m flags are set (a vectorized AND of the flags, 0 or 1 each).
-inline bool all_converged(std::size_t m, const drift_flag* __restrict ok) {
-  unsigned all = 1;
-  for (std::size_t k = 0; k < m; ++k) all &= ok[k];  // vectorizes: drift flags (tests/vectorize)
-  return all != 0;
+/// The vectorized loop over exactly Lanes lanes starting at the given
+/// pointers; ok[k] says whether lane k converged (else it is unchanged), and
+/// for the universal kernel, which lanes to take (see drift_lane). With
+/// inv_r3, also inv_r3[k] = 1/r^3 at the end of lane k (where it converged).
+template <bool Universal, int Iterations, std::size_t Lanes, class T, class GmOf>
+[[gnu::always_inline]] inline void drift_lanes_here(T* __restrict x, T* __restrict y, T* __restrict z, T* __restrict vx,
+                                                    T* __restrict vy, T* __restrict vz, GmOf gm_of, T dt,
+                                                    drift_flag* __restrict ok, T* __restrict inv_r3) {
+  if (inv_r3) {
+    KEELER_LANE_LOOP
+    for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes with 1/r^3 (tests/vectorize)
+      T ir;
+      const drift_flag was = ok[k];
+      ok[k] = drift_lane<Universal, Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir, was);
+      // A lane another pass finished keeps its 1/r^3.
+      inv_r3[k] = lane_select(Universal && (was & lane_done), inv_r3[k], ir * ir * ir);
+    }
+  } else {
+    KEELER_LANE_LOOP
+    for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes (tests/vectorize)
+      T ir;
+      ok[k] = drift_lane<Universal, Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir, ok[k]);
+    }
+  }
+}
+
+/// drift_lanes_here compiled for the CPU's instruction set (instruction_set.hpp).
+template <int Iterations, std::size_t Lanes, bool Universal = false, class T, class GmOf>
+void drift_lanes(T* x, T* y, T* z, T* vx, T* vy, T* vz, GmOf gm_of, T dt, drift_flag* ok, T* inv_r3) {
+  dispatch([&] { drift_lanes_here<Universal, Iterations, Lanes>(x, y, z, vx, vy, vz, gm_of, dt, ok, inv_r3); });
+}
+
+/// What m lanes' flags say together: every lane done, and how many lanes
+/// the universal-variable kernel must take (flag 0: not done, not an ellipse
+/// the elliptic kernel takes), by one vectorized pass over the flags.
+struct block_outcome {
+  bool all_done;
+  std::size_t universal;
+};
+inline block_outcome block_flags(std::size_t m, const drift_flag* __restrict ok) {
+  drift_flag all = lane_done, universal = 0;  // m <= 256 lanes: a count of two bytes
+  dispatch([&] {
+    drift_flag a = lane_done, u = 0;
+    for (std::size_t k = 0; k < m; ++k)  // vectorizes: drift flags (tests/vectorize)
+      a &= ok[k], u = drift_flag(u + drift_flag(ok[k] == 0));
+    all = a, universal = u;
+  });
+  return {(all & lane_done) != 0, universal};
+}
+
+/// Whether a lane may be bound: false only where r v^2 >= 2.01 GM, i.e.
+/// r^2 v^4 >= 4.04 GM^2 (no square root, no division), which is far enough
+/// from the parabola (r v^2 = 2 GM) that the elliptic kernel, whose
+/// rounding errs by a few ulp, surely rejects the lane as unbound. So a
+/// block none of whose lanes may be bound gives the same results without
+/// the elliptic kernel as with it.
+template <class T>
+[[gnu::always_inline]] inline bool maybe_bound(T x, T y, T z, T vx, T vy, T vz, T gm) {
+  const T r2 = x * x + y * y + z * z, v2 = vx * vx + vy * vy + vz * vz;
+  return !(r2 * (v2 * v2) >= T(4.04) * (gm * gm));  // NaN: maybe (the kernel rejects it either way)
+}
+template <std::size_t Lanes, class T, class GmOf>
+[[gnu::always_inline]] inline bool any_maybe_bound_here(const T* __restrict x, const T* __restrict y,
+                                                        const T* __restrict z, const T* __restrict vx,
+                                                        const T* __restrict vy, const T* __restrict vz, GmOf gm_of) {
+  unsigned any = 0;
+  for (std::size_t k = 0; k < Lanes; ++k)  // vectorizes: bound check (tests/vectorize)
+    any |= unsigned(maybe_bound(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k)));
+  return any != 0;
+}
+template <std::size_t Lanes, class T, class GmOf>
+bool any_maybe_bound(const T* x, const T* y, const T* z, const T* vx, const T* vy, const T* vz, GmOf gm_of) {
+  bool any = true;
+  dispatch([&] { any = any_maybe_bound_here<Lanes>(x, y, z, vx, vy, vz, gm_of); });
+  return any;
 }
 
 /// 1/|r|^3 of a position, as a kick's central term computes it (for the
@@ -560,14 +790,15 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
   T* pvy = batch.vy();
   T* pvz = batch.vz();
   drift_flag ok[drift_block_lanes];
-  // Lanes the fast pass leaves, gathered across blocks for the rescue pass.
-  drift_block<T, drift_rescue_lanes> rescue;
-  alignas(64) T rescue_inv_r3[drift_rescue_lanes];
-  std::size_t rescue_index[drift_rescue_lanes];
-  drift_flag rescue_ok[drift_rescue_lanes];  // apart from ok: a flush happens mid-scan
-  std::size_t nrescue = 0;
+  // Lanes the fast pass leaves, gathered across blocks: ellipses with
+  // e < 0.7 for the elliptic kernel's rescue pass, the rest (and what the
+  // rescue leaves) for the universal-variable lanes, what those leave for
+  // their rescue pass (three Halley steps) and what that leaves for the
+  // scalar solver.
+  drift_queue<T, drift_rescue_lanes> rescue;
+  drift_queue<T, drift_rescue_lanes> universal_lanes, universal_rescue;
 
-  auto universal = [&](std::size_t i) {
+  auto scalar_universal = [&](std::size_t i) {
     vec3<T> r(px[i], py[i], pz[i]), v(pvx[i], pvy[i], pvz[i]);
     drift_result res;
     try {
@@ -578,42 +809,64 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
       throw invalid_input(std::string(err.what()) + " (particle index " + std::to_string(i) + ", id " +
                           std::to_string(batch.id(i)) + ")");
     }
-    ++out.universal;
+    ++out.universal_scalar;
     if (!res.ok())
       out.failed.push_back(i);  // r and v are unchanged
     else
       px[i] = r.x(), py[i] = r.y(), pz[i] = r.z(), pvx[i] = v.x(), pvy[i] = v.y(), pvz[i] = v.z();
     if (cube) inv_r3[i] = inverse_cube_radius(px[i], py[i], pz[i]);
   };
-  auto run_rescue = [&] {
-    for (std::size_t k = nrescue; k < drift_rescue_lanes; ++k) {  // pad with a real lane
-      rescue.x[k] = rescue.x[0], rescue.y[k] = rescue.y[0], rescue.z[k] = rescue.z[0];
-      rescue.vx[k] = rescue.vx[0], rescue.vy[k] = rescue.vy[0], rescue.vz[k] = rescue.vz[0];
-      rescue.gm[k] = rescue.gm[0];
-    }
-    const T* g = rescue.gm;
-    drift_lanes<elliptic_rescue_iterations, drift_rescue_lanes>(
-        rescue.x, rescue.y, rescue.z, rescue.vx, rescue.vy, rescue.vz, [g](std::size_t k) { return g[k]; }, dt,
-        rescue_ok, cube ? rescue_inv_r3 : nullptr);
-    for (std::size_t k = 0; k < nrescue; ++k) {
-      const std::size_t i = rescue_index[k];
-      if (!rescue_ok[k]) {
-        universal(i);
+  // Runs a queue's lanes; `left` takes each lane the kernel did not finish.
+  auto run_queue = [&]<bool Universal, int Iterations>(auto& q, auto left) {
+    q.pad();
+    std::fill(q.ok, q.ok + q.lanes, drift_flag(0));  // every lane for the universal kernel
+    const T* g = q.blk.gm;
+    drift_lanes<Iterations, std::remove_reference_t<decltype(q)>::lanes, Universal>(
+        q.blk.x, q.blk.y, q.blk.z, q.blk.vx, q.blk.vy, q.blk.vz, [g](std::size_t k) { return g[k]; }, dt, q.ok,
+        cube ? q.inv_r3 : nullptr);
+    const std::size_t n = q.n;
+    q.n = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = q.index[k];
+      if (!(q.ok[k] & lane_done)) {
+        left(i);
         continue;
       }
-      px[i] = rescue.x[k], py[i] = rescue.y[k], pz[i] = rescue.z[k];
-      pvx[i] = rescue.vx[k], pvy[i] = rescue.vy[k], pvz[i] = rescue.vz[k];
-      if (cube) inv_r3[i] = rescue_inv_r3[k];
+      px[i] = q.blk.x[k], py[i] = q.blk.y[k], pz[i] = q.blk.z[k];
+      pvx[i] = q.blk.vx[k], pvy[i] = q.blk.vy[k], pvz[i] = q.blk.vz[k];
+      if (cube) inv_r3[i] = q.inv_r3[k];
     }
-    nrescue = 0;
   };
+  auto run_universal_rescue = [&] {
+    run_queue.template operator()<true, universal_rescue_iterations>(universal_rescue, scalar_universal);
+  };
+  auto to_universal_rescue = [&](std::size_t i) {
+    universal_rescue.push(i, px[i], py[i], pz[i], pvx[i], pvy[i], pvz[i], gm_of(i));
+    if (universal_rescue.full()) run_universal_rescue();
+  };
+  auto run_universal_lanes = [&] {
+    out.universal += universal_lanes.n;
+    run_queue.template operator()<true, universal_lane_iterations>(universal_lanes, to_universal_rescue);
+  };
+  auto to_universal = [&](std::size_t i) {
+    universal_lanes.push(i, px[i], py[i], pz[i], pvx[i], pvy[i], pvz[i], gm_of(i));
+    if (universal_lanes.full()) run_universal_lanes();
+  };
+  auto run_rescue = [&] { run_queue.template operator()<false, elliptic_rescue_iterations>(rescue, to_universal); };
 
   for (std::size_t b = first; b < last; b += drift_block_lanes) {
     const std::size_t m = (last - b < drift_block_lanes) ? last - b : drift_block_lanes;
     if (m == drift_block_lanes) {  // a full block: in place
-      drift_lanes<elliptic_fast_iterations, drift_block_lanes>(
-          px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b, [&](std::size_t k) { return gm_of(b + k); }, dt, ok,
-          cube ? inv_r3 + b : nullptr);
+      const auto gm_block = [&](std::size_t k) { return gm_of(b + k); };
+      // A block of unbound particles (its first one unbound, then all of
+      // them) skips the elliptic kernel, which would reject every lane.
+      if (!maybe_bound(px[b], py[b], pz[b], pvx[b], pvy[b], pvz[b], gm_of(b)) &&
+          !any_maybe_bound<drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b, gm_block)) {
+        std::fill(ok, ok + m, drift_flag(0));
+      } else {
+        drift_lanes<elliptic_fast_iterations, drift_block_lanes>(px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b,
+                                                                 gm_block, dt, ok, cube ? inv_r3 + b : nullptr);
+      }
     } else {  // the last, partial block: tail blocks in place, the last through a padded local copy
       std::size_t d = 0;
       for (; d + drift_tail_lanes <= m; d += drift_tail_lanes) {
@@ -645,19 +898,37 @@ batch_drift_result kepler_drift_range(particle_batch<T>& batch, std::size_t firs
     }
     // Usually every lane of a block converged: one vectorized pass over the
     // flags says so, and the lane-by-lane scan (a branch per particle)
-    // runs only for a block that has a lane to rescue.
-    if (all_converged(m, ok)) continue;
+    // runs only for a block that has a lane to finish. A block where a
+    // quarter or more of the lanes are for the universal-variable kernel
+    // (unbound, e >= 0.7) runs it in place, over the whole block, which is
+    // cheaper than gathering them: copying lanes out of a vector register
+    // and back costs about what the kernel does. A lane's result is the
+    // same either way (the same kernel on the same values).
+    const block_outcome outcome = block_flags(m, ok);
+    if (outcome.all_done) continue;
+    const bool in_place = m == drift_block_lanes && outcome.universal >= drift_block_lanes / 4;
+    if (in_place) {
+      out.universal += outcome.universal;
+      drift_lanes<universal_lane_iterations, drift_block_lanes, true>(
+          px + b, py + b, pz + b, pvx + b, pvy + b, pvz + b, [&](std::size_t k) { return gm_of(b + k); }, dt, ok,
+          cube ? inv_r3 + b : nullptr);
+    }
     for (std::size_t k = 0; k < m; ++k) {
-      if (ok[k]) continue;
-      const std::size_t i = b + k;  // unchanged by the fast pass
-      rescue.x[nrescue] = px[i], rescue.y[nrescue] = py[i], rescue.z[nrescue] = pz[i];
-      rescue.vx[nrescue] = pvx[i], rescue.vy[nrescue] = pvy[i], rescue.vz[nrescue] = pvz[i];
-      rescue.gm[nrescue] = gm_of(i);
-      rescue_index[nrescue++] = i;
-      if (nrescue == drift_rescue_lanes) run_rescue();
+      if (ok[k] & lane_done) continue;
+      const std::size_t i = b + k;  // unchanged by the passes so far
+      if (ok[k] & lane_elliptic) {
+        rescue.push(i, px[i], py[i], pz[i], pvx[i], pvy[i], pvz[i], gm_of(i));
+        if (rescue.full()) run_rescue();
+      } else if (in_place) {
+        to_universal_rescue(i);  // the universal lanes ran in place and left it
+      } else {
+        to_universal(i);
+      }
     }
   }
-  if (nrescue > 0) run_rescue();
+  if (rescue.n > 0) run_rescue();
+  if (universal_lanes.n > 0) run_universal_lanes();
+  if (universal_rescue.n > 0) run_universal_rescue();
   std::sort(out.failed.begin(), out.failed.end());
   return out;
 }

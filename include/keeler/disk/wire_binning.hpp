@@ -25,6 +25,7 @@
 #include <keeler/core/config.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/instruction_set.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/disk/eccentric_grid.hpp>
 #include <keeler/disk/grains.hpp>
@@ -185,11 +186,13 @@ class wire_binner {
     // Perifocal unit vectors P (to periapsis) and Q, reference-plane components.
     const perifocal_basis<T> pq(el);
     const T px = pq.P.x(), py = pq.P.y(), qx = pq.Q.x(), qy = pq.Q.y();
-    const T c = detail::wire_weight_terms(angles_, e, g_b_.data());
-    detail::wire_segments_kernel(n_, angles_.cos_m.data(), angles_.sin_m.data(), g_b_.data(), e, p, c, px, py, qx, qy,
-                                 grid_.eccentricity(), grid_.cos_varpi(), grid_.sin_varpi(), grid_.inv_one_minus_e2(),
-                                 grid_.a_min(), T(1) / grid_.da(), T(grid_.size()), x_.data(), y_.data(), w_.data(),
-                                 bin_.data());
+    detail::dispatch([&] {  // compiled for the CPU's instruction set (core/instruction_set.hpp)
+      const T c = detail::wire_weight_terms(angles_, e, g_b_.data());
+      detail::wire_segments_kernel(n_, angles_.cos_m.data(), angles_.sin_m.data(), g_b_.data(), e, p, c, px, py, qx, qy,
+                                   grid_.eccentricity(), grid_.cos_varpi(), grid_.sin_varpi(), grid_.inv_one_minus_e2(),
+                                   grid_.a_min(), T(1) / grid_.da(), T(grid_.size()), x_.data(), y_.data(), w_.data(),
+                                   bin_.data());
+    });
   }
 
   eccentric_grid<T> grid_;

@@ -44,6 +44,7 @@
 #include <keeler/core/config.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/instruction_set.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/core/vector.hpp>
 
@@ -207,9 +208,10 @@ void add_acceleration_part(const F& f, const body_field<T>& field, const particl
 /// for NaN and +-inf alike; x^2 + y^2 + z^2 > 0 (terms >= 0, so in any order
 /// of summation) is r.squaredNorm() > 0.
 template <class T>
-bool batch_passes_input_checks(const particle_batch<T>& b, bool beta_zero) {
-  const std::size_t n = b.size();
-  const T *x = b.x(), *y = b.y(), *z = b.z(), *vx = b.vx(), *vy = b.vy(), *vz = b.vz(), *beta = b.beta();
+[[gnu::always_inline]] inline unsigned input_check_failures(std::size_t n, const T* __restrict x, const T* __restrict y,
+                                                            const T* __restrict z, const T* __restrict vx,
+                                                            const T* __restrict vy, const T* __restrict vz,
+                                                            const T* __restrict beta, bool beta_zero) {
   const T big = std::numeric_limits<T>::max();
   unsigned bad = 0;
   for (std::size_t i = 0; i < n; ++i) {  // vectorizes: input check (tests/vectorize)
@@ -220,6 +222,14 @@ bool batch_passes_input_checks(const particle_batch<T>& b, bool beta_zero) {
     const unsigned beta_ok = unsigned(!beta_zero) | unsigned(beta[i] == T(0));
     bad |= (finite & nonzero & beta_ok) ^ 1u;
   }
+  return bad;
+}
+template <class T>
+bool batch_passes_input_checks(const particle_batch<T>& b, bool beta_zero) {
+  unsigned bad = 0;
+  dispatch([&] {  // compiled for the CPU's instruction set (core/instruction_set.hpp)
+    bad = input_check_failures(b.size(), b.x(), b.y(), b.z(), b.vx(), b.vy(), b.vz(), b.beta(), beta_zero);
+  });
   return bad == 0;
 }
 

@@ -32,6 +32,7 @@
 #pragma once
 
 #include <keeler/core/config.hpp>
+#include <keeler/core/instruction_set.hpp>
 #include <keeler/forces/force.hpp>
 
 #include <cmath>
@@ -119,28 +120,31 @@ void point_mass_pass(std::size_t n, const T* __restrict x, const T* __restrict y
   }
 }
 
-/// Dispatch on the number of bodies in a group (0 to 4).
+/// Dispatch on the number of bodies in a group (0 to 4), compiled for the
+/// CPU's instruction set (core/instruction_set.hpp).
 template <bool Assign, class T, class Central>
 void point_mass_group(std::size_t k, std::size_t n, const T* x, const T* y, const T* z, T* ax, T* ay, T* az,
                       const T (&bx)[4], const T (&by)[4], const T (&bz)[4], const T (&gm)[4], Central central, T cx,
                       T cy, T cz) {
-  switch (k) {
-    case 0:
-      point_mass_pass<0, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
-      break;
-    case 1:
-      point_mass_pass<1, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
-      break;
-    case 2:
-      point_mass_pass<2, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
-      break;
-    case 3:
-      point_mass_pass<3, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
-      break;
-    default:
-      point_mass_pass<4, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
-      break;
-  }
+  dispatch([&] {
+    switch (k) {
+      case 0:
+        point_mass_pass<0, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+        break;
+      case 1:
+        point_mass_pass<1, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+        break;
+      case 2:
+        point_mass_pass<2, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+        break;
+      case 3:
+        point_mass_pass<3, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+        break;
+      default:
+        point_mass_pass<4, Assign>(n, x, y, z, ax, ay, az, bx, by, bz, gm, central, cx, cy, cz);
+        break;
+    }
+  });
 }
 
 /// The star at the origin for W lanes: a = -G M_star r / r^3 (written).

@@ -452,7 +452,6 @@ struct bulirsch_stoer<System, Force, Removal>::run::thread_lanes {
     while (live > 0) {
       std::size_t pending = 0, pending_ghost = 0;
       prepare_step(pending, pending_ghost);
-      rhs(t, y, f0);
       st.rhs += pending, st.observation_rhs += pending_ghost, st.lane_evaluations += W;
       columns(pending, pending_ghost);
       for (std::size_t l = 0; l < W; ++l)
@@ -478,10 +477,19 @@ struct bulirsch_stoer<System, Force, Removal>::run::thread_lanes {
     }
   }
 
-  // Columns j = 0, 1, ...: the modified midpoint with n_j substeps, the
-  // tableau, the error norm, and the controller lane by lane, until every
-  // lane has decided (accepted lanes' values into ynew).
+  // The derivative at the step's start, then columns j = 0, 1, ...: the
+  // modified midpoint with n_j substeps, the tableau, the error norm, and
+  // the controller lane by lane, until every lane has decided (accepted
+  // lanes' values into ynew).
   void columns(std::size_t pending, std::size_t pending_ghost) {
+    // Compiled for the CPU's instruction set (core/instruction_set.hpp):
+    // the midpoint rule, the right-hand side and the tableau inlined into it.
+    detail::dispatch([&] {
+      rhs(t, y, f0);
+      columns_here(pending, pending_ghost);
+    });
+  }
+  [[gnu::always_inline]] void columns_here(std::size_t pending, std::size_t pending_ghost) {
     std::size_t undecided = pending + pending_ghost;
     auto derivative = [this](const T* times, const lane6& state, lane6& deriv) { rhs(times, state, deriv); };
     for (int j = 0; undecided > 0; ++j) {

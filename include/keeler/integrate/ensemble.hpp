@@ -14,7 +14,9 @@
 // Wisdom-Holman map, the revisions of the drift's and the map's arithmetic; the span, the chunk
 // and the starting particle count; and whatever the caller adds, e.g. the
 // seed of its initial conditions); continuing a checkpoint with another
-// fingerprint is refused. For the Wisdom-Holman map choose a chunk that is
+// fingerprint is refused, and so is one written on another instruction set
+// (core/instruction_set.hpp: the level is recorded beside the fingerprint,
+// and the refusal names both). For the Wisdom-Holman map choose a chunk that is
 // a whole number of steps, or each chunk ends with a shorter step.
 //
 //   keeler::wisdom_holman wh(keeler::nbody_planets<>(gm_star, planets), {.dt = dt, .threads = 2},
@@ -28,6 +30,7 @@
 
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/instruction_set.hpp>
 #include <keeler/core/particle_batch.hpp>
 #include <keeler/integrate/integrator.hpp>
 #include <keeler/integrate/observer.hpp>
@@ -178,6 +181,23 @@ inline void require_same_run(const std::vector<double>& stored, const std::vecto
                         "another directory");
 }
 
+/// A run goes on at the instruction set it started with (core/instruction_set.hpp):
+/// another fuses multiply-adds differently, and the run would not be bitwise
+/// the one it continues. A checkpoint written before levels were recorded
+/// has none and is taken as it is.
+inline void require_same_instruction_set(const checkpoint& c, const std::filesystem::path& dir, const char* where) {
+  const auto it = c.arrays.find("instruction_set");
+  if (it == c.arrays.end()) return;
+  const double stored = it->second.data.at(0), now = double(int(effective_instruction_set()));
+  if (stored == now) return;
+  const bool known = stored == 0 || stored == 1 || stored == 2;
+  throw invalid_input(
+      std::string(where) + ": the checkpoint in '" + dir.string() + "' was written by a run on " +
+      (known ? std::string(name(instruction_set(int(stored)))) : "instruction set " + format_value(stored)) +
+      ", this one runs on " + std::string(name(instruction_set(int(now)))) +
+      ": resume it where it ran, or set KEELER_INSTRUCTION_SET to its level");
+}
+
 /// The observer's times in chunk (a, b] (and a itself in the first chunk),
 /// as an observer handing each snapshot to f.
 template <class Observer, class F>
@@ -217,6 +237,7 @@ checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>
   std::uint64_t done = 0;
   if (const auto c = read_checkpoint(plan.dir)) {
     detail::require_same_run(c->at("fingerprint").data, fp, plan.dir, where);
+    detail::require_same_instruction_set(*c, plan.dir, where);
     done = std::uint64_t(c->at("chunks").data.at(0));
     run.particles = batch_from_rows<T>(c->at("particles"));
     run.removals = detail::removals_from_rows(c->at("removals"));
@@ -242,6 +263,7 @@ checkpointed_run<double> run_checkpointed(I& integ, const particle_batch<double>
     checkpoint c;
     c.arrays["fingerprint"] = {{fp.size()}, fp};
     c.arrays["chunks"] = {{1}, {double(done)}};
+    c.arrays["instruction_set"] = {{1}, {double(int(effective_instruction_set()))}};
     c.arrays["particles"] = batch_rows(run.particles);
     c.arrays["removals"] = detail::removal_rows(run.removals);
     if constexpr (carries_planets) c.arrays["planets"] = detail::planet_rows(integ.system());

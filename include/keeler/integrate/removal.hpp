@@ -24,6 +24,7 @@
 #include <keeler/core/body_field.hpp>
 #include <keeler/core/config.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/instruction_set.hpp>
 #include <keeler/core/vector.hpp>
 
 #include <algorithm>
@@ -117,35 +118,55 @@ struct hill_sphere_rule {
       const T rh = factor * field.hill_radius[b];
       if (!(rh > T(0))) continue;
       const T rh2 = rh * rh;
-      const T bx = field.position[b].x(), by = field.position[b].y(), bz = field.position[b].z();
       const bool track = lookback > T(0) && b < field.velocity.size();
-      const T bvx = track ? field.velocity[b].x() : T(0), bvy = track ? field.velocity[b].y() : T(0),
-              bvz = track ? field.velocity[b].z() : T(0);
-      // Selects, not branches, in both loops: they vectorize.
+      const vec3<T> at = field.position[b], moving = track ? field.velocity[b] : vec3<T>::Zero();
+      // Selects, not branches, in both loops: they vectorize. Compiled for
+      // the CPU's instruction set (core/instruction_set.hpp).
       const std::int32_t bi = std::int32_t(b);
-      if (track) {
-        for (std::size_t i = 0; i < p.n; ++i) {
-          const T dx = p.x[i] - bx, dy = p.y[i] - by, dz = p.z[i] - bz;
-          const T wx = p.vx[i] - bvx, wy = p.vy[i] - bvy, wz = p.vz[i] - bvz;
-          const T d2 = dx * dx + dy * dy + dz * dz;
-          const T w2 = wx * wx + wy * wy + wz * wz, dw = dx * wx + dy * wy + dz * wz;
-          // Closest approach at tau = -dw / w2 from now; in the past window if
-          // -lookback <= tau <= 0, i.e. 0 <= dw <= lookback w2.
-          const bool in_window = (dw >= T(0)) & (dw <= lookback * w2) & (w2 > T(0));
-          const T dmin2 = d2 - dw * dw / (w2 > T(0) ? w2 : T(1));
-          const bool inside = (d2 < rh2) | (in_window & (dmin2 < rh2));
-          const bool set = inside & (out[i] == removal_cause::none);
-          out[i] = set ? cause : out[i];
-          body[i] = set ? bi : body[i];
-        }
-      } else {
-        for (std::size_t i = 0; i < p.n; ++i) {  // vectorizes: Hill-sphere removal (tests/vectorize)
-          const T dx = p.x[i] - bx, dy = p.y[i] - by, dz = p.z[i] - bz;
-          const bool set = (dx * dx + dy * dy + dz * dz < rh2) & (out[i] == removal_cause::none);
-          out[i] = set ? cause : out[i];
-          body[i] = set ? bi : body[i];
-        }
-      }
+      detail::dispatch([&] {
+        if (track)
+          flag_tracks(p.n, p.x, p.y, p.z, p.vx, p.vy, p.vz, at, moving, rh2, lookback, bi, out, body);
+        else
+          flag_inside(p.n, p.x, p.y, p.z, at, rh2, bi, out, body);
+      });
+    }
+  }
+
+ private:
+  // Inside the sphere now, or the straight track of the last `lookback`
+  // years (back from the present relative position and velocity) passed
+  // within it.
+  [[gnu::always_inline]] static void flag_tracks(std::size_t n, const T* __restrict x, const T* __restrict y,
+                                                 const T* __restrict z, const T* __restrict vx, const T* __restrict vy,
+                                                 const T* __restrict vz, vec3<T> at, vec3<T> moving, T rh2, T lookback,
+                                                 std::int32_t bi, removal_cause* __restrict out,
+                                                 std::int32_t* __restrict body) {
+    const T bx = at.x(), by = at.y(), bz = at.z(), bvx = moving.x(), bvy = moving.y(), bvz = moving.z();
+    for (std::size_t i = 0; i < n; ++i) {
+      const T dx = x[i] - bx, dy = y[i] - by, dz = z[i] - bz;
+      const T wx = vx[i] - bvx, wy = vy[i] - bvy, wz = vz[i] - bvz;
+      const T d2 = dx * dx + dy * dy + dz * dz;
+      const T w2 = wx * wx + wy * wy + wz * wz, dw = dx * wx + dy * wy + dz * wz;
+      // Closest approach at tau = -dw / w2 from now; in the past window if
+      // -lookback <= tau <= 0, i.e. 0 <= dw <= lookback w2.
+      const bool in_window = (dw >= T(0)) & (dw <= lookback * w2) & (w2 > T(0));
+      const T dmin2 = d2 - dw * dw / (w2 > T(0) ? w2 : T(1));
+      const bool inside = (d2 < rh2) | (in_window & (dmin2 < rh2));
+      const bool set = inside & (out[i] == removal_cause::none);
+      out[i] = set ? cause : out[i];
+      body[i] = set ? bi : body[i];
+    }
+  }
+  // Inside the sphere now.
+  [[gnu::always_inline]] static void flag_inside(std::size_t n, const T* __restrict x, const T* __restrict y,
+                                                 const T* __restrict z, vec3<T> at, T rh2, std::int32_t bi,
+                                                 removal_cause* __restrict out, std::int32_t* __restrict body) {
+    const T bx = at.x(), by = at.y(), bz = at.z();
+    for (std::size_t i = 0; i < n; ++i) {  // vectorizes: Hill-sphere removal (tests/vectorize)
+      const T dx = x[i] - bx, dy = y[i] - by, dz = z[i] - bz;
+      const bool set = (dx * dx + dy * dy + dz * dz < rh2) & (out[i] == removal_cause::none);
+      out[i] = set ? cause : out[i];
+      body[i] = set ? bi : body[i];
     }
   }
 };
@@ -163,10 +184,18 @@ struct beyond_distance_rule {
   }
 
   void flag(const body_field<T>& field, const particle_view<T>& p, removal_cause* out, std::int32_t*) const {
-    const T sx = field.position[0].x(), sy = field.position[0].y(), sz = field.position[0].z();
+    const vec3<T> star = field.position[0];
     const T r2max = r_max * r_max;
-    for (std::size_t i = 0; i < p.n; ++i) {  // vectorizes: r_max removal (tests/vectorize)
-      const T dx = p.x[i] - sx, dy = p.y[i] - sy, dz = p.z[i] - sz;
+    detail::dispatch([&] { flag_beyond(p.n, p.x, p.y, p.z, star, r2max, out); });  // core/instruction_set.hpp
+  }
+
+ private:
+  [[gnu::always_inline]] static void flag_beyond(std::size_t n, const T* __restrict x, const T* __restrict y,
+                                                 const T* __restrict z, vec3<T> star, T r2max,
+                                                 removal_cause* __restrict out) {
+    const T sx = star.x(), sy = star.y(), sz = star.z();
+    for (std::size_t i = 0; i < n; ++i) {  // vectorizes: r_max removal (tests/vectorize)
+      const T dx = x[i] - sx, dy = y[i] - sy, dz = z[i] - sz;
       const bool out_of_range = !(dx * dx + dy * dy + dz * dz <= r2max);  // NaN too
       // A select, not a conditional store: the loop vectorizes (the store
       // under an if kept it scalar).

@@ -110,7 +110,8 @@ inline std::size_t wh_chunk_count(std::size_t n, std::size_t threads, std::size_
 /// Counts of one integrate() call.
 struct wisdom_holman_stats {
   std::uint64_t steps = 0;             ///< steps taken (the last may be partial)
-  std::uint64_t universal_drifts = 0;  ///< particle drifts that needed the universal solver
+  std::uint64_t universal_drifts = 0;  ///< particle drifts in universal variables (vector lanes or the scalar solver)
+  std::uint64_t scalar_drifts = 0;     ///< of those, the ones the scalar universal solver took
 };
 
 namespace detail {
@@ -159,8 +160,13 @@ inline std::size_t count_flagged(std::size_t n, const removal_cause* __restrict 
 
 /// out[i] = v[i] + h a[i] (restrict parameters: the loop vectorizes).
 template <class T>
-void add_scaled(std::size_t n, T* __restrict out, const T* __restrict v, const T* __restrict a, T h) {
-  for (std::size_t i = 0; i < n; ++i) out[i] = v[i] + h * a[i];
+[[gnu::always_inline]] inline void add_scaled_here(std::size_t n, T* __restrict out, const T* __restrict v,
+                                                   const T* __restrict a, T h) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = v[i] + h * a[i];  // vectorizes: kick's update (tests/vectorize)
+}
+template <class T>
+void add_scaled(std::size_t n, T* out, const T* v, const T* a, T h) {
+  dispatch([&] { add_scaled_here(n, out, v, a, h); });
 }
 
 /// The star and planets integrated by the map itself (nbody_planets), in
@@ -386,7 +392,7 @@ class wisdom_holman
     std::vector<removal_cause> cause;
     std::vector<std::int32_t> body;
     std::vector<removal_record<T>> removed;
-    std::uint64_t universal = 0;
+    std::uint64_t universal = 0, scalar = 0;
   };
 
   void check_particles(const particle_batch<T>& b, const char* where) const {
@@ -740,7 +746,7 @@ struct wisdom_holman<System, Force, Removal>::run {
     std::vector<removal_record<T>> fresh;
     for (auto& ch : chunks) {
       result.append(ch.p);
-      stats.universal_drifts += ch.universal;
+      stats.universal_drifts += ch.universal, stats.scalar_drifts += ch.scalar;
       fresh.insert(fresh.end(), ch.removed.begin(), ch.removed.end());
     }
     out = std::move(result);
@@ -806,12 +812,12 @@ struct wisdom_holman<System, Force, Removal>::run {
                  const std::vector<const observation*>& seg_obs, const std::vector<field_storage>& ghost,
                  std::vector<std::vector<particle_batch<T>>>& snaps, std::size_t ci) const {
     std::size_t o = 0;
-    std::uint64_t universal = 0;  // counted here, stored once: see chunk
+    std::uint64_t universal = 0, scalar = 0;  // counted here, stored once: see chunk
     for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
       const T hk = step_length(k), t = time_at(k);
       const auto field = fields[k - k0 - 1].view(t);
       auto drifted = wh.drift(c, hk, kepler_gm);
-      universal += drifted.universal;
+      universal += drifted.universal, scalar += drifted.universal_scalar;
       wh.step_end_accelerations(field, c, true);
       const std::size_t n = c.p.size();
       c.cause.assign(n, removal_cause::none);
@@ -854,7 +860,7 @@ struct wisdom_holman<System, Force, Removal>::run {
         c.p.remove_if([&](std::size_t i) { return cause[i] != removal_cause::none; });
       }
     }
-    c.universal += universal;
+    c.universal += universal, c.scalar += scalar;
   }
 };
 

@@ -128,12 +128,14 @@ class scattered_light_renderer {
     const T e = el.e, p = el.a * (T(1) - e) * (T(1) + e);
     const perifocal_basis<T> basis(el);
     const T pq[6] = {basis.P.x(), basis.P.y(), basis.P.z(), basis.Q.x(), basis.Q.y(), basis.Q.z()};
-    const T c = detail::wire_weight_terms(angles_, e, g_b_.data());
     const sky_grid<T>& g = image_.grid;
     const T au_per_pixel = g.scale * projection_.view().distance_pc;  // 1 arcsec at 1 pc is 1 au
-    detail::scattered_segments_kernel(n_, angles_.cos_m.data(), angles_.sin_m.data(), g_b_.data(), e, p, c, pq, rows_,
-                                      g.centre_x(), g.centre_y(), au_per_pixel, sigma, phase_, col_.data(), row_.data(),
-                                      flux_.data());
+    detail::dispatch([&] {  // compiled for the CPU's instruction set (core/instruction_set.hpp)
+      const T c = detail::wire_weight_terms(angles_, e, g_b_.data());
+      detail::scattered_segments_kernel(n_, angles_.cos_m.data(), angles_.sin_m.data(), g_b_.data(), e, p, c, pq, rows_,
+                                        g.centre_x(), g.centre_y(), au_per_pixel, sigma, phase_, col_.data(),
+                                        row_.data(), flux_.data());
+    });
   }
 
   // Bilinear (cloud-in-cell) deposit of each segment into its four pixels.
