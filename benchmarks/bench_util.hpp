@@ -1,6 +1,8 @@
 // Helpers shared by the benchmarks.
 #pragma once
 
+#include <keeler/core/instruction_set.hpp>
+
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -126,13 +128,15 @@ inline std::string cpu_isa() {
 }
 
 /// The machine and the code in the benchmarks' context: keeler_cpu,
-/// keeler_cpu_isa (what the CPU has), keeler_isa (what the kernels were
-/// compiled for), keeler_flags (the build's compiler flags; CMake passes
+/// keeler_cpu_isa (what the CPU has), keeler_isa (what the build's flags
+/// give), keeler_kernels (the instruction set the lane loops run with: the
+/// run-time dispatch's, or the build's if wider), keeler_flags (the build's compiler flags; CMake passes
 /// them, with what GCC makes of -march=native) and keeler_compiler.
 inline void add_context() {
   benchmark::AddCustomContext("keeler_cpu", cpu_model());
   benchmark::AddCustomContext("keeler_cpu_isa", cpu_isa());
   benchmark::AddCustomContext("keeler_isa", compiled_isa());
+  benchmark::AddCustomContext("keeler_kernels", std::string(keeler::name(keeler::effective_instruction_set())));
 #if defined(KEELER_BENCH_FLAGS)
   benchmark::AddCustomContext("keeler_flags", KEELER_BENCH_FLAGS);
 #endif

@@ -13,6 +13,15 @@
 //   WHFast (docs/benchmarks.md compares the two), built with the same flags
 //   in the same run, so that the ratio
 //   BM_wisdom_holman_step / this holds on the machine at hand.
+// BM_wisdom_holman_unbound/P        10^4 particles, P% of them (every
+//   particle whose index mod 100 < P) made hyperbolic by scaling the
+//   velocity by 1.6 (v^2 = 2.56 v_c^2 > 2 v_c^2 for these nearly circular
+//   orbits): 0, 10, 50 and 100%. No removal, so that the mix stays what it
+//   is: the unbound particles recede, and their drift takes the
+//   universal-variable lanes each step.
+// BM_wisdom_holman_no_removal/N     the benchmark system without removal:
+//   particles scattered by the planet stay, some on e >= 0.7 or unbound
+//   orbits (universal_per_step says how many a step).
 // Counter ns_per_particle_step: wall time per particle per step, counting
 // the particles left at the start of each 256-step call (both forms: the
 // scalar loop skips its removed particles, the map has dropped them).
@@ -29,12 +38,11 @@
 namespace {
 using keeler_test::anchors;
 
-void run(benchmark::State& st, unsigned threads) {
-  auto particles = anchors::particles(std::size_t(st.range(0)), 2026);
+template <class Removal>
+void run(benchmark::State& st, keeler::particle_batch<> particles, unsigned threads, Removal removal) {
   const double dt = anchors::dt();
   keeler::wisdom_holman wh(keeler::nbody_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}),
-                           {.dt = dt, .threads = threads, .segment_steps = 256}, keeler::no_force{},
-                           keeler::hill_or_distance(1000.0));
+                           {.dt = dt, .threads = threads, .segment_steps = 256}, keeler::no_force{}, removal);
   constexpr std::uint64_t steps_per_iteration = 256;
   double t = 0;
   auto advance = [&] {
@@ -43,22 +51,39 @@ void run(benchmark::State& st, unsigned threads) {
     return s;
   };
   advance();  // warm up: caches
-  double elapsed = 0, particle_steps = 0, universal = 0, steps = 0;
+  double elapsed = 0, particle_steps = 0, universal = 0, scalar = 0, steps = 0;
   for (auto _ : st) {
     const double n = double(particles.size());
     const auto t0 = std::chrono::steady_clock::now();
     const auto s = advance();
     elapsed += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
     particle_steps += n * steps_per_iteration;
-    universal += double(s.universal_drifts), steps += double(s.steps);
+    universal += double(s.universal_drifts), scalar += double(s.scalar_drifts), steps += double(s.steps);
   }
   st.counters["ns_per_particle_step"] = elapsed / particle_steps;
   st.counters["particles_left"] = double(particles.size());
   st.counters["universal_per_step"] = universal / steps;
+  st.counters["scalar_universal_per_step"] = scalar / steps;
 }
 
-void BM_wisdom_holman_step(benchmark::State& st) { run(st, 1); }
-void BM_wisdom_holman_step_threads(benchmark::State& st) { run(st, 2); }
+keeler::particle_batch<> benchmark_particles(benchmark::State& st) {
+  return anchors::particles(std::size_t(st.range(0)), 2026);
+}
+
+void BM_wisdom_holman_step(benchmark::State& st) {
+  run(st, benchmark_particles(st), 1, keeler::hill_or_distance(1000.0));
+}
+void BM_wisdom_holman_step_threads(benchmark::State& st) {
+  run(st, benchmark_particles(st), 2, keeler::hill_or_distance(1000.0));
+}
+void BM_wisdom_holman_no_removal(benchmark::State& st) { run(st, benchmark_particles(st), 1, keeler::no_removal{}); }
+
+void BM_wisdom_holman_unbound(benchmark::State& st) {
+  auto p = anchors::particles(10000, 2026);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::int64_t(i % 100) < st.range(0)) p.assign(i, {p.position(i), 1.6 * p.velocity(i)});
+  run(st, std::move(p), 1, keeler::no_removal{});
+}
 
 // Fixed iteration counts (/1000: 100 calls, 25600 steps; /10000: 20 calls,
 // 5120 steps, all from the same start), the same for the map on one and on
@@ -69,6 +94,15 @@ void BM_wisdom_holman_step_threads(benchmark::State& st) { run(st, 2); }
 constexpr int iterations_1000 = 100, iterations_10000 = 20;
 BENCHMARK(BM_wisdom_holman_step)->Arg(1000)->Iterations(iterations_1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_wisdom_holman_step)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wisdom_holman_no_removal)->Arg(1000)->Iterations(iterations_1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wisdom_holman_no_removal)->Arg(10000)->Iterations(iterations_10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wisdom_holman_unbound)
+    ->Arg(0)
+    ->Arg(10)
+    ->Arg(50)
+    ->Arg(100)
+    ->Iterations(iterations_10000)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_wisdom_holman_scalar_reference(benchmark::State& st) {
   const auto start = anchors::particles(std::size_t(st.range(0)), 2026);

@@ -4,6 +4,10 @@
   bench_tables.py RUN.json                     the page, to standard output
   bench_tables.py --compare BEFORE.json AFTER.json
                                                a before/after table of the medians
+  bench_tables.py --builds LABEL=RUN.json ...  one column per build (the first is the
+                                               reference of the ratios), each build's
+                                               context listed; the page
+                                               scripts/bench_builds.sh writes
 
 Every figure on the page comes from RUN.json: its context (CPU, compiler,
 flags, the date) heads the page, the ratios are formed from medians of the
@@ -117,7 +121,8 @@ def context_lines(doc):
         f"- CPU: {c.get('keeler_cpu', 'unknown')}, {c.get('num_cpus', '?')} cores; it supports "
         f"{c.get('keeler_cpu_isa', '?')}",
         f"- compiler and flags: {c.get('keeler_compiler', '?')}, `{c.get('keeler_flags', '?')}` "
-        f"(the build's vector instructions: {c.get('keeler_isa', '?')})",
+        f"(the build's vector instructions: {c.get('keeler_isa', '?')}; "
+        f"the lane loops run on {c.get('keeler_kernels', '?')})",
         f"- run: {c.get('date', '?')}, medians of {max(reps)} repetitions",
     ]
 
@@ -178,8 +183,65 @@ def compare(before, after):
     return "\n".join(context_lines(after) + [""] + lines) + "\n"
 
 
+# The rows of the per-build page: (what, run name, counter).
+BUILD_ROWS = [
+    ("Kepler drift, batched, ns per particle", "BM_kepler_drift_batch/10000", "ns_per_particle"),
+    ("Wisdom–Holman step, removal on (all bound), ns per particle-step",
+     "BM_wisdom_holman_step/10000/iterations:20", "ns_per_particle_step"),
+    ("the same without removal (~14% a step on e >= 0.7 or unbound orbits)",
+     "BM_wisdom_holman_no_removal/10000/iterations:20", "ns_per_particle_step"),
+    ("no removal, 10% of the particles unbound", "BM_wisdom_holman_unbound/10/iterations:20", "ns_per_particle_step"),
+    ("no removal, 50% unbound", "BM_wisdom_holman_unbound/50/iterations:20", "ns_per_particle_step"),
+    ("no removal, 100% unbound", "BM_wisdom_holman_unbound/100/iterations:20", "ns_per_particle_step"),
+    ("the plain scalar loop of the map (the build's flags, no dispatch)",
+     "BM_wisdom_holman_scalar_reference/10000/iterations:20", "ns_per_particle_step"),
+    ("Bulirsch–Stoer, 64 grains, µs per particle-orbit", "BM_bulirsch_stoer_orbit/10", "us_per_particle_orbit"),
+    ("wire binning, ns per segment", "BM_wire_binning", "ns_per_segment"),
+]
+
+
+def builds_page(labelled):
+    """labelled: [(label, doc)]; a table of BUILD_ROWS, one column per build."""
+    ms = [(label, medians(doc)) for label, doc in labelled]
+    lines = ["The builds, in one run on one machine:", ""]
+    for label, doc in labelled:
+        c = doc["context"]
+        lines.append(f"- **{label}**: {c.get('keeler_compiler', '?')}, `{c.get('keeler_flags', '?')}`; "
+                     f"the lane loops ran on {c.get('keeler_kernels', '?')}")
+    c0 = labelled[0][1]["context"]
+    lines += ["", f"CPU: {c0.get('keeler_cpu', 'unknown')}, {c0.get('num_cpus', '?')} cores "
+              f"(supports {c0.get('keeler_cpu_isa', '?')}); run {c0.get('date', '?')}.", "",
+              "| work | " + " | ".join(label for label, _ in labelled) + " |",
+              "|---|" + "---|" * len(labelled)]
+    for what, run, counter in BUILD_ROWS:
+        if not all(run in m for _, m in ms):
+            continue
+        ref = ms[0][1][run][counter]
+        cells = []
+        for i, (_, m) in enumerate(ms):
+            v = m[run][counter]
+            cells.append(fmt(v) if i == 0 else f"{fmt(v)} ({v / ref:.2f}x)")
+        lines.append(f"| {what} | " + " | ".join(cells) + " |")
+    lines += ["", "In brackets: the build's figure over the first build's, for the same work."]
+    # Each build's own ratios: the unbound mixes and the scalar loop against its bound step.
+    lines += ["", "| each build's ratios | " + " | ".join(label for label, _ in labelled) + " |",
+              "|---|" + "---|" * len(labelled)]
+    step = "BM_wisdom_holman_step/10000/iterations:20"
+    for what, run, counter in BUILD_ROWS[2:7]:
+        if not all(run in m and step in m for _, m in ms):
+            continue
+        cells = [f"{m[run][counter] / m[step][counter]:.2f}x" for _, m in ms]
+        label = ("the scalar loop over the map's step" if "scalar" in run
+                 else what.replace("no removal, ", "").replace("the same ", "") + " over the bound step")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv):
-    if len(argv) == 4 and argv[1] == "--compare":
+    if len(argv) >= 3 and argv[1] == "--builds":
+        labelled = [(a.split("=", 1)[0], load(a.split("=", 1)[1])) for a in argv[2:]]
+        sys.stdout.write(builds_page(labelled))
+    elif len(argv) == 4 and argv[1] == "--compare":
         sys.stdout.write(compare(load(argv[2]), load(argv[3])))
     elif len(argv) == 2:
         sys.stdout.write(page(load(argv[1])))
