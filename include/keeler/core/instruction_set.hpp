@@ -9,8 +9,8 @@
 // steps, the wire binning and the image renderer) is compiled three times,
 // for the x86-64 micro-architecture levels of the psABI:
 //   baseline   the build's own flags;
-//   x86-64-v3  AVX2, FMA, BMI2 (Haswell, Zen 1 and later): 4 doubles a vector;
-//   x86-64-v4  AVX-512 F/BW/CD/DQ/VL (Skylake-X, Zen 4 and later): 8 doubles;
+//   x86-64-v3  AVX2, FMA, BMI2 (x86-64 servers since about 2013): 4 doubles a vector;
+//   x86-64-v4  AVX-512 F/BW/CD/DQ/VL (the newer server CPUs): 8 doubles a vector;
 // and each call runs the widest one the CPU has (detail::dispatch below:
 // GCC's and Clang's target attribute on a function that inlines the loop,
 // chosen by __builtin_cpu_supports; one relaxed atomic load per call of a
@@ -151,9 +151,10 @@ namespace detail {
 // target attribute only if their arch and tune agree, and the loops' inline
 // helpers (sin/cos, selects, the force policies) carry the build's.
 #define KEELER_TARGET_X86_64_V3 [[gnu::target("avx,avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,popcnt,sse4.1,sse4.2,ssse3")]]
-#define KEELER_TARGET_X86_64_V4                                                                        \
-  [[gnu::target("avx,avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,popcnt,sse4.1,sse4.2,ssse3,avx512f,avx512bw," \
-                "avx512cd,avx512dq,avx512vl")]]
+#define KEELER_TARGET_X86_64_V4                                                             \
+  [[gnu::target(                                                                            \
+      "avx,avx2,fma,bmi,bmi2,f16c,lzcnt,movbe,popcnt,sse4.1,sse4.2,ssse3,avx512f,avx512bw," \
+      "avx512cd,avx512dq,avx512vl")]]
 
 /// f() compiled for x86-64-v3 (and v4): every call in it is inlined, so the
 /// loops it holds are vectorized for that level.

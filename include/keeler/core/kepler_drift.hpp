@@ -698,7 +698,7 @@ template <bool Universal, int Iterations, std::size_t Lanes, class T, class GmOf
     KEELER_LANE_LOOP
     for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes with 1/r^3 (tests/vectorize)
       T ir;
-      const drift_flag was = ok[k];
+      const drift_flag was = Universal ? ok[k] : drift_flag(0);  // the elliptic pass sets the flags
       ok[k] = drift_lane<Universal, Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir, was);
       // A lane another pass finished keeps its 1/r^3.
       inv_r3[k] = lane_select(Universal && (was & lane_done), inv_r3[k], ir * ir * ir);
@@ -707,7 +707,8 @@ template <bool Universal, int Iterations, std::size_t Lanes, class T, class GmOf
     KEELER_LANE_LOOP
     for (std::size_t k = 0; k < Lanes; ++k) {  // vectorizes: drift lanes (tests/vectorize)
       T ir;
-      ok[k] = drift_lane<Universal, Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir, ok[k]);
+      const drift_flag was = Universal ? ok[k] : drift_flag(0);
+      ok[k] = drift_lane<Universal, Iterations>(x[k], y[k], z[k], vx[k], vy[k], vz[k], gm_of(k), dt, ir, was);
     }
   }
 }
