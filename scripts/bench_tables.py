@@ -224,16 +224,18 @@ def builds_page(labelled):
         lines.append(f"| {what} | " + " | ".join(cells) + " |")
     lines += ["", "In brackets: the build's figure over the first build's, for the same work."]
     # Each build's own ratios: the unbound mixes and the scalar loop against its bound step.
-    lines += ["", "| each build's ratios | " + " | ".join(label for label, _ in labelled) + " |",
-              "|---|" + "---|" * len(labelled)]
     step = "BM_wisdom_holman_step/10000/iterations:20"
+    rows = []
     for what, run, counter in BUILD_ROWS[2:7]:
         if not all(run in m and step in m for _, m in ms):
             continue
         cells = [f"{m[run][counter] / m[step][counter]:.2f}x" for _, m in ms]
         label = ("the scalar loop over the map's step" if "scalar" in run
                  else what.replace("no removal, ", "").replace("the same ", "") + " over the bound step")
-        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
+    if rows:
+        lines += ["", "| each build's ratios | " + " | ".join(label for label, _ in labelled) + " |",
+                  "|---|" + "---|" * len(labelled)] + rows
     return "\n".join(lines) + "\n"
 
 
