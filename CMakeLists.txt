@@ -18,6 +18,8 @@ option(KEELER_NATIVE "Compile tests, examples and benchmarks with -O3 -march=nat
 option(KEELER_WERROR "Treat warnings in keeler's own tests, examples and benchmarks as errors" OFF)
 option(KEELER_WITH_MPI "Build the MPI layer's tests, examples and benchmarks (keeler/parallel/mpi.hpp) if MPI is found" ON)
 set(KEELER_MARCH "" CACHE STRING "-march for keeler's own programs instead of native (e.g. x86-64-v3)")
+set(KEELER_REBOUND_SOURCE "" CACHE PATH
+    "A REBOUND source tree: builds benchmarks/peers, keeler and REBOUND side by side (docs/peers.md); never a dependency")
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

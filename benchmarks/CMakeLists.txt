@@ -31,6 +31,11 @@ string(STRIP "${keeler_bench_march} -fno-math-errno ${CMAKE_CXX_FLAGS} ${CMAKE_C
 string(REGEX REPLACE "  +" " " keeler_bench_flags "${keeler_bench_flags}")
 target_compile_definitions(keeler_benchmarks PRIVATE "KEELER_BENCH_FLAGS=\"${keeler_bench_flags}\"")
 
+# keeler and REBOUND side by side (docs/peers.md), when pointed at its source.
+if(KEELER_REBOUND_SOURCE)
+  add_subdirectory(peers)
+endif()
+
 # Strong scaling of the MPI layer: run under mpirun -np 1 and -np 2.
 if(KEELER_WITH_MPI)
   add_executable(keeler_mpi_benchmarks mpi_scaling.bench.cpp)

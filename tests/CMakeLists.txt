@@ -24,6 +24,7 @@ add_executable(keeler_tests
   integrate/removal.test.cpp
   integrate/observer.test.cpp
   integrate/wisdom_holman.test.cpp
+  integrate/symplectic_corrector.test.cpp
   integrate/bulirsch_stoer_parts.test.cpp
   integrate/bulirsch_stoer.test.cpp
   integrate/bulirsch_stoer_floor.test.cpp

@@ -55,6 +55,13 @@
 // of the particles from the step end before it, the planets taken there by
 // the same partial step, so the run itself is untouched.
 //
+// A symplectic corrector (options.corrector, integrate/symplectic_corrector.hpp)
+// moves the state into the map's coordinates at the start of a call and
+// out of them wherever it is read out: at the observer's times and at the
+// end. The map's steps are the same; the mapping state runs half a step
+// ahead (an ephemeris is read at t0 + (k + 1/2) h), so the call must be a
+// whole number of steps and observations fall on step ends.
+//
 // Removal: after each drift the removal rules flag particles (inside a Hill
 // sphere, beyond r_max); a flagged particle is recorded with its id, time,
 // cause and heliocentric state (velocity synchronized) and dropped. A
@@ -71,6 +78,7 @@
 #include <keeler/integrate/driver.hpp>
 #include <keeler/integrate/observer.hpp>
 #include <keeler/integrate/removal.hpp>
+#include <keeler/integrate/symplectic_corrector.hpp>
 #include <keeler/parallel/thread_pool.hpp>
 #include <keeler/systems/planetary_system.hpp>
 
@@ -93,6 +101,7 @@ struct wisdom_holman_options {
   unsigned threads = 1;                ///< threads for the test particles (>= 1)
   std::size_t segment_steps = 1024;    ///< steps the planets run ahead of the particles
   std::size_t chunk_particles = 1024;  ///< particles per piece of the threads' work (>= 1; see "Work and threads")
+  unsigned corrector = 0;              ///< symplectic corrector order: 0 (none), 3, 5, 7, 11 or 17
 };
 
 namespace detail {
@@ -194,6 +203,10 @@ class wh_jacobi_planets {
 
   /// The half kick that opens a step of length h (positions at a step end).
   void open(T h) { kick(h / T(2), rate(rj_)); }
+  /// A Kepler drift of every planet by h alone (a corrector's drift).
+  void drift_by(T h) { drift(h, 0); }
+  /// An interaction kick of length h alone (a corrector's kick).
+  void kick_by(T h) { kick(h, rate(rj_)); }
   /// A step of length h ending at time t: drift; then the state at its end,
   /// synchronized, into `field`; then the half kick h_next / 2 that opens
   /// the next step (h_next = 0: none, the state stays synchronized).
@@ -331,6 +344,8 @@ class wisdom_holman
     detail::require(options.segment_steps >= 1, where, "options.segment_steps", options.segment_steps, "must be >= 1");
     detail::require(options.chunk_particles >= 1, where, "options.chunk_particles", options.chunk_particles,
                     "must be >= 1");
+    detail::require(is_symplectic_corrector_order(options.corrector), where, "options.corrector", options.corrector,
+                    "must be 0 (none), 3, 5, 7, 11 or 17 (the orders of Wisdom, Holman & Touma 1996)");
   }
 
   /// Replaces the planets the map carries (e.g. read from a checkpoint).
@@ -343,10 +358,14 @@ class wisdom_holman
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
   /// its kind, its step, whether it carries its planets, the masses, and the
   /// revisions of the Kepler drift's and the map's arithmetic (a run resumed
-  /// with others would not be bitwise the run it continues).
+  /// with others would not be bitwise the run it continues), and the
+  /// corrector's order if there is one.
   std::vector<double> fingerprint() const {
-    return this->fingerprint_of(kind, {double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision),
-                                       double(detail::wisdom_holman_revision)});
+    auto f =
+        this->fingerprint_of(kind, {double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision),
+                                    double(detail::wisdom_holman_revision)});
+    if (opt_.corrector != 0) f.push_back(double(opt_.corrector));
+    return f;
   }
 
   /// Advances the heliocentric particles from t0 to t1 in place (removed
@@ -366,6 +385,14 @@ class wisdom_holman
     } else {
       detail::require(system_.covers(t0, t1), where, "t1", t1,
                       "lies outside the span the planetary system covers from t0 = " + detail::format_value(t0));
+      if (opt_.corrector != 0) {
+        const T dir = t1 >= t0 ? T(1) : T(-1);
+        const T reach = (corrector_reach(detail::corrector_ops(opt_.corrector, opt_.dt, 1), opt_.dt) + T(1)) * opt_.dt;
+        detail::require(system_.covers(t0 - dir * reach, t1 + dir * reach), where, "t1", t1,
+                        "with the corrector of order " + std::to_string(opt_.corrector) +
+                            ", the planetary system must also cover " + detail::format_value(reach) +
+                            " yr before t0 and after t1 (where the corrector's drifts reach)");
+      }
     }
     check_particles(particles, where);
     run r(*this, particles, t0, t1);
@@ -567,6 +594,21 @@ struct wisdom_holman<System, Force, Removal>::run {
   };
   std::vector<observation> requested;  // in time order
   std::size_t next_obs = 0;            // the first not yet taken by a pass
+  // The corrector's order (0: none), and how far the mapping state runs
+  // ahead of the step grid: h / 2 with a corrector (symplectic_corrector.hpp).
+  unsigned corrector = 0;
+  T ahead = T(0);
+
+  // A corrector's operations from chain time t, with the bodies at each of
+  // its kicks, and where it leaves them: `after` (the frame's origin for the
+  // particles' way out) and, for own planets, the planets themselves.
+  struct corrector_path {
+    std::vector<corrector_op<T>> ops;
+    T t = T(0);
+    std::vector<field_storage> kick_fields;
+    field_storage after;
+    std::vector<detail::wh_jacobi_planets<T>> planets;  // own planets: 1 element
+  };
 
   run(wisdom_holman& w, particle_batch<T>& b, T a, T z) : wh(w), out(b), t0(a), t1(z) {
     dir = t1 >= t0 ? T(1) : T(-1);
@@ -580,17 +622,80 @@ struct wisdom_holman<System, Force, Removal>::run {
       ++full, rem = T(0);
     steps = full + (rem > T(0) ? 1 : 0);
     last = rem > T(0) ? dir * rem : h;
+    corrector = wh.opt_.corrector;
+    if (corrector != 0) {
+      detail::require(rem == T(0), where_, "t1", t1,
+                      "must lie a whole number of steps dt = " + detail::format_value(dt) + " from t0 = " +
+                          detail::format_value(t0) + " with a symplectic corrector (its steps must all be equal)");
+      ahead = h / T(2);
+    }
   }
 
   T step_length(std::uint64_t k) const { return k == steps ? last : h; }  // k = 1..steps
   T time_at(std::uint64_t k) const { return k == steps ? t1 : t0 + T(k) * h; }
+  // The time of the mapping state at step end k (see `ahead`).
+  T chain_time(std::uint64_t k) const { return time_at(k) + ahead; }
 
   void field_at_step(std::uint64_t k, field_storage& f) const {
     if constexpr (own_planets) {
       (void)k, (void)f;
     } else {
-      wh.system_.field_at(time_at(k), f);
+      wh.system_.field_at(chain_time(k), f);
       f.kepler_gm = wh.system_.gm_star();
+    }
+  }
+
+  // The bodies of a corrector path at chain time t.
+  void path_bodies(const corrector_path& p, T t, field_storage& f) const {
+    if constexpr (own_planets) {
+      (void)t;
+      p.planets[0].field_now(f);
+    } else {
+      wh.system_.field_at(t, f);
+      f.kepler_gm = wh.system_.gm_star();
+    }
+  }
+
+  // The path of `ops` from chain time t, the own planets starting at `from`.
+  corrector_path make_path(std::vector<corrector_op<T>> ops, T t, const detail::wh_jacobi_planets<T>* from) const {
+    corrector_path p;
+    p.ops = std::move(ops), p.t = t;
+    if constexpr (own_planets) p.planets.push_back(*from);
+    T tau = T(0);
+    for (const auto& o : p.ops) {
+      if (o.what == corrector_op<T>::kind::drift) {
+        tau += o.length;
+        if constexpr (own_planets) p.planets[0].drift_by(o.length);
+      } else {
+        path_bodies(p, t + tau, p.kick_fields.emplace_back());
+        if constexpr (own_planets) p.planets[0].kick_by(o.length);
+      }
+    }
+    path_bodies(p, t + tau, p.after);
+    return p;
+  }
+
+  // The way out of the mapping coordinates at step end k (synchronized).
+  corrector_path exit_path(std::uint64_t k, const detail::wh_jacobi_planets<T>* planets_there) const {
+    return make_path(corrector_exit(corrector, h), chain_time(k), planets_there);
+  }
+
+  // A chunk along a corrector path (its drift failures, if any, leave those
+  // particles where they were; the run's next drift removes them).
+  void follow(const corrector_path& p, chunk& c) const {
+    T tau = T(0);
+    std::size_t j = 0;
+    bool drifted = false;
+    for (const auto& o : p.ops) {
+      if (o.what == corrector_op<T>::kind::drift) {
+        (void)wh.drift(c, o.length, kepler_gm);
+        tau += o.length, drifted = true;
+      } else {
+        const auto f = p.kick_fields[j++].view(p.t + tau);
+        wh.step_end_accelerations(f, c, drifted);
+        wh.kick_in_place(f, c, o.length);
+        drifted = false;
+      }
     }
   }
 
@@ -601,6 +706,7 @@ struct wisdom_holman<System, Force, Removal>::run {
     std::size_t first = 0;
     std::vector<const observation*> list;
     std::vector<field_storage> ghost;
+    std::vector<corrector_path> exits;  // with a corrector: the way out at each observation's step end
     std::vector<std::vector<particle_batch<T>>> snaps;
   };
 
@@ -618,35 +724,58 @@ struct wisdom_holman<System, Force, Removal>::run {
     // at the start of the first segment's pass (one pass of the threads
     // fewer per call: each pass wakes the pool's workers).
     const T h1 = step_length(1);
-    if constexpr (own_planets) planets[0].open(h1);
-    const auto f0 = start.view(t0);
     auto at0 = take_observations(0, [&](std::uint64_t) -> const field_storage& { return start; });
+    // With a corrector, the way into the mapping coordinates; the map
+    // starts from where it leaves the bodies.
+    corrector_path entry;
+    if (corrector != 0) {
+      entry = make_path(corrector_entry(corrector, h), t0, own_planets ? &planets[0] : nullptr);
+      if constexpr (own_planets) planets[0] = entry.planets[0];
+    }
+    if constexpr (own_planets) planets[0].open(h1);
+    const auto f0 = (corrector != 0 ? entry.after : start).view(chain_time(0));
     const vec3<T> rs0 = start.position[0], vs0 = start.velocity[0];
     const auto open_chunk = [&](std::size_t c) {
       fill_chunk(c, rs0, vs0);
       auto& ch = chunks[c];
+      if (corrector != 0) {
+        for (std::size_t o = 0; o < at0.list.size(); ++o) {  // the state as given, before the way in
+          const auto fs = start.view(t0);
+          wh.step_end_accelerations(fs, ch, false);
+          observe_chunk(fs, ch, T(0), *at0.list[o], at0.ghost[o], at0.snaps[o][c]);
+        }
+        follow(entry, ch);
+      }
       wh.step_end_accelerations(f0, ch, false);
-      for (std::size_t o = 0; o < at0.list.size(); ++o)
-        observe_chunk(f0, ch, T(0), *at0.list[o], at0.ghost[o], at0.snaps[o][c]);
+      if (corrector == 0)
+        for (std::size_t o = 0; o < at0.list.size(); ++o)
+          observe_chunk(f0, ch, T(0), *at0.list[o], at0.ghost[o], at0.snaps[o][c]);
       wh.kick_in_place(f0, ch, h1 / T(2));
     };
     // Segments: the planets first, then the chunks; after the last step,
     // each chunk back to heliocentric at the end (the planets' last field).
     field_storage end;
+    corrector_path way_out;  // with a corrector, at the last step end
     for (std::uint64_t k0 = 0; k0 < steps;) {
       const std::uint64_t k1 = std::min<std::uint64_t>(steps, k0 + wh.opt_.segment_steps);
       std::vector<field_storage> fields = planets_segment(k0, k1, end);  // fields[i]: the step end k0 + 1 + i
       auto seg = take_observations(k1, [&](std::uint64_t k) -> const field_storage& { return fields[k - k0 - 1]; });
+      if (corrector != 0 && k1 == steps) {
+        way_out = exit_path(steps, own_planets ? &planets[0] : nullptr);
+        end = way_out.after;
+      }
       detail::run_dynamic(wh.opt_.threads, chunks.size(), [&](std::size_t c) {
         if (k0 == 0) open_chunk(c);
-        run_chunk(chunks[c], fields, k0, k1, seg.list, seg.ghost, seg.snaps, c);
-        if (k1 == steps) shift(chunks[c].p, vec3<T>(-end.position[0]), vec3<T>(-end.velocity[0]));
+        run_chunk(chunks[c], fields, k0, k1, seg.list, seg.ghost, seg.exits, seg.snaps, c);
+        if (k1 != steps) return;
+        if (corrector != 0) follow(way_out, chunks[c]);
+        shift(chunks[c].p, vec3<T>(-end.position[0]), vec3<T>(-end.velocity[0]));
       });
       if (k0 == 0) deliver(obs, at0);
       deliver(obs, seg);
       k0 = k1;
     }
-    finish(n);
+    finish(n, way_out);
   }
 
   // The frame: barycentric for own planets (the star's barycentric state),
@@ -692,7 +821,11 @@ struct wisdom_holman<System, Force, Removal>::run {
       std::uint64_t k = std::min<std::uint64_t>(std::uint64_t(std::floor(x)), steps);
       if (k < steps && std::abs(time_at(k + 1) - t) <= T(1e-9) * wh.opt_.dt) ++k;
       const T rest = t - time_at(k);
-      requested.push_back({t, k, std::abs(rest) <= T(1e-9) * wh.opt_.dt ? T(0) : rest});
+      const T partial = std::abs(rest) <= T(1e-9) * wh.opt_.dt ? T(0) : rest;
+      detail::require(corrector == 0 || partial == T(0), where_, "observation time", t,
+                      "must fall on a step end t0 + k dt with a symplectic corrector (dt = " +
+                          detail::format_value(wh.opt_.dt) + ")");
+      requested.push_back({t, k, partial});
     }
   }
 
@@ -706,6 +839,17 @@ struct wisdom_holman<System, Force, Removal>::run {
     p.ghost.resize(p.list.size());
     for (std::size_t o = 0; o < p.list.size(); ++o)
       if (p.list[o]->partial != T(0)) ghost_field(field_at(p.list[o]->k), p.list[o]->k, p.list[o]->partial, p.ghost[o]);
+    if (corrector != 0)
+      for (const observation* o : p.list) {
+        if (o->k == 0) {  // at t0: the state as given
+          p.exits.emplace_back();
+        } else if constexpr (own_planets) {
+          const detail::wh_jacobi_planets<T> there(nbody_at(field_at(o->k), o->k));
+          p.exits.push_back(exit_path(o->k, &there));
+        } else {
+          p.exits.push_back(exit_path(o->k, nullptr));
+        }
+      }
     p.snaps.assign(p.list.size(), std::vector<particle_batch<T>>(chunks.size()));
     return p;
   }
@@ -740,7 +884,7 @@ struct wisdom_holman<System, Force, Removal>::run {
   }
 
   // Back to the caller's batch, in input order; the removals and counts.
-  void finish(std::size_t n) {
+  void finish(std::size_t n, const corrector_path& way_out) {
     particle_batch<T> result;
     result.reserve(n);
     std::vector<removal_record<T>> fresh;
@@ -752,7 +896,7 @@ struct wisdom_holman<System, Force, Removal>::run {
     out = std::move(result);
     wh.record_removals(std::move(fresh), dir);
     stats.steps = steps;
-    if constexpr (own_planets) wh.system_ = planets[0].system(t1);
+    if constexpr (own_planets) wh.system_ = (corrector != 0 ? way_out.planets[0] : planets[0]).system(t1);
   }
 
   static constexpr const char* where_ = "wisdom_holman::integrate";
@@ -789,16 +933,32 @@ struct wisdom_holman<System, Force, Removal>::run {
 
   // The chunk at observation o: at its step end (velocities kicked by the
   // half step h_k / 2 from the drifted state), or by a partial step from there.
+  // A chunk's particles, drift GMs and accelerations, to observe on.
+  static chunk copy_of(const chunk& ch) {
+    chunk g;
+    g.p = ch.p;
+    g.drift_gm = ch.drift_gm;
+    g.ax = ch.ax, g.ay = ch.ay, g.az = ch.az;
+    return g;
+  }
+
+  // With a corrector (`out` given), the synchronized copy leaves the
+  // mapping coordinates along `out` first.
   void observe_chunk(const body_field<T>& f, chunk& ch, T half, const observation& o, const field_storage& ghost,
-                     particle_batch<T>& snap) const {
+                     particle_batch<T>& snap, const corrector_path* out = nullptr) const {
+    if (out != nullptr) {
+      chunk g = copy_of(ch);
+      wh.kick_in_place(f, g, half);
+      follow(*out, g);
+      shift(g.p, vec3<T>(-out->after.position[0]), vec3<T>(-out->after.velocity[0]));
+      snap.append(g.p);
+      return;
+    }
     if (o.partial == T(0)) {
       wh.heliocentric_kicked(f, ch, half, snap);
       return;
     }
-    chunk g;  // a copy: synchronized, then kick - drift - kick by the partial step
-    g.p = ch.p;
-    g.drift_gm = ch.drift_gm;
-    g.ax = ch.ax, g.ay = ch.ay, g.az = ch.az;
+    chunk g = copy_of(ch);  // synchronized, then kick - drift - kick by the partial step
     if (half != T(0)) wh.kick_in_place(f, g, half);
     wh.kick_in_place(f, g, o.partial / T(2));
     auto drifted = wh.drift(g, o.partial, kepler_gm);
@@ -810,12 +970,13 @@ struct wisdom_holman<System, Force, Removal>::run {
 
   void run_chunk(chunk& c, const std::vector<field_storage>& fields, std::uint64_t k0, std::uint64_t k1,
                  const std::vector<const observation*>& seg_obs, const std::vector<field_storage>& ghost,
-                 std::vector<std::vector<particle_batch<T>>>& snaps, std::size_t ci) const {
+                 const std::vector<corrector_path>& exits, std::vector<std::vector<particle_batch<T>>>& snaps,
+                 std::size_t ci) const {
     std::size_t o = 0;
     std::uint64_t universal = 0, scalar = 0;  // counted here, stored once: see chunk
     for (std::uint64_t k = k0 + 1; k <= k1; ++k) {
       const T hk = step_length(k), t = time_at(k);
-      const auto field = fields[k - k0 - 1].view(t);
+      const auto field = fields[k - k0 - 1].view(chain_time(k));
       auto drifted = wh.drift(c, hk, kepler_gm);
       universal += drifted.universal, scalar += drifted.universal_scalar;
       wh.step_end_accelerations(field, c, true);
@@ -826,7 +987,7 @@ struct wisdom_holman<System, Force, Removal>::run {
       wh.removal_.flag(field, particle_view<T>::of(c.p), c.cause.data(), c.body.data());
       const std::size_t nremoved = detail::count_flagged(n, c.cause.data());
       for (; o < seg_obs.size() && seg_obs[o]->k == k; ++o)
-        observe_chunk(field, c, hk / T(2), *seg_obs[o], ghost[o], snaps[o][ci]);
+        observe_chunk(field, c, hk / T(2), *seg_obs[o], ghost[o], snaps[o][ci], exits.empty() ? nullptr : &exits[o]);
       if (nremoved > 0) {
         // The removed particles only, heliocentric, velocities synchronized.
         chunk gone;

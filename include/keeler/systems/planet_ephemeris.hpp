@@ -6,7 +6,10 @@
 // of point masses in the barycentric frame,
 //   r_i'' = sum_{k != i} G m_k (r_k - r_i) / |r_k - r_i|^3,
 // with the 8th-order Runge-Kutta-Fehlberg method (Fehlberg 1968; Boost.Odeint's
-// runge_kutta_fehlberg78) at fixed steps. Time is cut into pieces of equal
+// runge_kutta_fehlberg78) at fixed steps. One planet and the star are the
+// two-body problem, solved exactly instead: the planet's heliocentric state
+// at each point is its Kepler orbit about G (M + m) drifted there
+// (core/kepler_drift.hpp), which costs a fraction of the integration. Time is cut into pieces of equal
 // length L anchored at the epoch; on each piece the integration steps exactly
 // through the 8 Chebyshev nodes of the piece, where it samples every planet's
 // heliocentric position, velocity and 1/r^3, and through 8 check points
@@ -33,6 +36,7 @@
 #include <keeler/core/detail/lane_select.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
+#include <keeler/core/kepler_drift.hpp>
 #include <keeler/systems/detail/piecewise_table.hpp>
 #include <keeler/systems/planetary_system.hpp>
 
@@ -49,6 +53,13 @@
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
+
+namespace detail {
+/// The revision of the table's arithmetic, part of the checkpoint
+/// fingerprint of an integrator that tabulates nbody_planets: 2 since a
+/// one-planet table comes from the exact two-body orbit (CHANGELOG.md).
+inline constexpr int planet_ephemeris_revision = 2;
+}  // namespace detail
 
 /// Options of planet_ephemeris (see the header).
 template <class T = double>
@@ -280,6 +291,20 @@ class planet_ephemeris {
                                 detail::format_value(end.t) + " (a close encounter of planets?)");
   }
 
+  // The star and one planet: the relative orbit `from` drifted exactly by
+  // `gap` about G (M + m), into the barycentric state y (the barycentre at
+  // rest at the origin).
+  void two_body_state(cartesian_state<T> rel, T gap, T t_to, state& y) const {
+    const T m0 = gm_[0], m1 = gm_[1], total = m0 + m1;
+    if (!kepler_drift(rel, gap, total).ok())
+      throw numerical_failure("planet_ephemeris: the two-body Kepler drift did not converge at t = " +
+                              detail::format_value(t_to));
+    for (int q = 0; q < 3; ++q) {
+      y[q] = -(m1 / total) * rel.r[q], y[3 + q] = (m0 / total) * rel.r[q];
+      y[6 + q] = -(m1 / total) * rel.v[q], y[9 + q] = (m0 / total) * rel.v[q];
+    }
+  }
+
   // Piece k, integrated from `end` (at its start if dir = +1, at its end if
   // dir = -1) through its nodes and check points to its other end; appended
   // to each planet's table in `into`.
@@ -298,8 +323,21 @@ class planet_ephemeris {
     std::vector<std::pair<T, std::vector<typename table_t::sample>>> at_checks;
     std::vector<typename table_t::sample> s;
     T u_now = dir > 0 ? T(-1) : T(1);  // where the integration stands in the piece
+    // Two bodies: the piece's points by exact drifts from its first end,
+    // itself drifted from the epoch (repeated drifts would add up their
+    // round-off; drifts within the piece keep each point at its node).
+    const bool two_body = planets() == 1;
+    const T u_first = u_now;
+    cartesian_state<T> first = two_body ? system_.planet(0).heliocentric : cartesian_state<T>{};
+    if (two_body && !kepler_drift(first, T(k + (dir > 0 ? 0 : 1)) * length_, gm_[0] + gm_[1]).ok())
+      throw numerical_failure("planet_ephemeris: the two-body Kepler drift did not converge at piece " +
+                              std::to_string(k));
     for (const point& p : pts) {
-      advance(end, (p.u - u_now) * T(0.5) * length_, ta + (p.u + T(1)) * T(0.5) * length_);
+      const T t_point = ta + (p.u + T(1)) * T(0.5) * length_;
+      if (two_body)
+        two_body_state(first, (p.u - u_first) * T(0.5) * length_, t_point, end.y), end.t = t_point;
+      else
+        advance(end, (p.u - u_now) * T(0.5) * length_, t_point);
       u_now = p.u;
       sample(end.y, s);
       if (p.node >= 0)
