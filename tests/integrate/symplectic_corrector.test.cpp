@@ -218,6 +218,16 @@ TEST_CASE("correctors shrink the planets' energy error", "[symplectic_corrector]
   CHECK(corrected < plain / 30);
 }
 
+TEST_CASE("a checkpoint names the corrector: no run resumes with another", "[symplectic_corrector]") {
+  const keeler::nbody_planets<> system(G, {planet(1e-3)});
+  const auto plain = keeler::wisdom_holman(system, {.dt = 0.1}).fingerprint();
+  const auto third = keeler::wisdom_holman(system, {.dt = 0.1, .corrector = 3}).fingerprint();
+  const auto fifth = keeler::wisdom_holman(system, {.dt = 0.1, .corrector = 5}).fingerprint();
+  CHECK(plain != third);
+  CHECK(third != fifth);
+  CHECK(third.back() == plain.back());  // the masses stay last
+}
+
 TEST_CASE("corrector input is checked naming the value", "[symplectic_corrector]") {
   const keeler::nbody_planets<> system(G, {planet(1e-3)});
   using Catch::Matchers::Contains;
@@ -228,8 +238,13 @@ TEST_CASE("corrector input is checked naming the value", "[symplectic_corrector]
   CHECK_THROWS_WITH(wh.integrate(p, 0, 1.05), Contains("t1") && Contains("whole number of steps"));
   auto off_grid = keeler::observe_at(std::vector<double>{0.55}, [](double, const particle_batch<>&) {});
   CHECK_THROWS_WITH(wh.integrate(p, 0, 1.0, off_grid), Contains("observation time") && Contains("step end"));
-  // An ephemeris must cover where the corrector's drifts reach.
-  const keeler::planet_ephemeris<> eph(system, 0, 10);
+  // An ephemeris must cover where the corrector's drifts reach (two
+  // planets: a lone planet's exact orbit covers every time).
+  const keeler::planet_ephemeris<> eph(
+      keeler::nbody_planets<>(
+          G, {planet(1e-3),
+              {G * 1e-4, keeler::state_from_elements(orbital_elements<>{3.0, 0.05, 0.01, 0.2, 0.3, 0.4}, G)}}),
+      0, 10);
   keeler::wisdom_holman whe(eph, {.dt = 0.1, .corrector = 17});
   CHECK_THROWS_WITH(whe.integrate(p, 0, 10), Contains("corrector") && Contains("cover"));
 }

@@ -42,28 +42,35 @@ keeler::nbody_planets<> at(const keeler::planet_ephemeris<>& e, double t) {
 }
 }  // namespace
 
-TEST_CASE("ephemeris of one planet: its Kepler orbit", "[planet_ephemeris]") {
-  // The two-body problem has the exact solution fixed_orbit_planets
-  // tabulates; the integrated table must follow it to round-off over 14
-  // orbits, forward and backward of the epoch. Round-off: each of the N ~ 7000
-  // steps changes the energy by ~eps, a random walk that becomes a phase error
-  // ~ (3/2) eps sqrt(N) n t ~ 1e-12 after n t = 63 rad.
+TEST_CASE("ephemeris of one planet: its exact Kepler orbit, as the integration finds it", "[planet_ephemeris]") {
+  // A lone planet is the two-body problem, which the ephemeris solves
+  // exactly (its fixed Kepler orbit about G (M + m)). The independent check:
+  // the same planet integrated as an N-body problem (Runge-Kutta-Fehlberg
+  // 7(8), with a second body of negligible mass 10^4 au away to make it
+  // integrate) follows it to round-off over 14 orbits, forward and backward
+  // of the epoch. Round-off: each of the N ~ 7000 steps changes the energy by
+  // ~eps, a random walk that becomes a phase error ~ (3/2) eps sqrt(N) n t ~
+  // 1e-12 after n t = 63 rad.
   const keeler::nbody_planets<> one(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}}, 0.0);
   const keeler::planet_ephemeris<> eph(one, -3000.0, 7500.0);
-  const keeler::fixed_orbit_planets<> kepler(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}});
+  const auto far =
+      keeler::state_from_elements(keeler::orbital_elements<>{1e4, 0.0, 0.0, 0.0, 0.0, 0.0}, anchors::gm_star());
+  const keeler::planet_ephemeris<> integrated(
+      keeler::nbody_planets<>(anchors::gm_star(), {{anchors::gm_planet(), anchors::planet()}, {1e-30, far}}, 0.0),
+      -3000.0, 7500.0);
+  REQUIRE(eph.exact_two_body());
+  REQUIRE_FALSE(integrated.exact_two_body());
   keeler::body_field_storage<> a, b;
   double worst = 0;
   for (double t = -3000; t <= 7500; t += 13.7) {
-    eph.field_at(t, a), kepler.field_at(t, b);
+    eph.field_at(t, a), integrated.field_at(t, b);
     worst = std::max({worst, rel_err(a.position[1], b.position[1]), rel_err(a.velocity[1], b.velocity[1])});
   }
-  INFO("one planet, 14 orbits: ephemeris vs Kepler orbit " << worst << "; " << eph.pieces() << " pieces of "
-                                                           << eph.piece_length() << " yr, table error "
-                                                           << eph.table_error());
+  INFO("one planet, 14 orbits: exact orbit vs integration " << worst << "; table errors " << eph.table_error() << ", "
+                                                            << integrated.table_error());
   CHECK(worst < 5e-12);
   CHECK(eph.table_error() <= 1e-14);
-  CHECK(eph.covers(-3000, 7500));
-  CHECK_FALSE(eph.covers(-3000, 7600));
+  CHECK(eph.covers(-1e9, 1e9));  // the exact orbit is known at every time
 }
 
 TEST_CASE("Jupiter-Saturn ephemeris: table, integration, energy and angular momentum", "[planet_ephemeris]") {

@@ -167,13 +167,11 @@ class bulirsch_stoer
   }
 
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
-  /// its kind, tolerances, columns, the masses; for tabulated planets the
-  /// revision of the table's arithmetic.
+  /// its kind, tolerances, columns, the masses and the revision of the
+  /// planets' tables (systems/fixed_orbits.hpp).
   std::vector<double> fingerprint() const {
-    auto f = this->fingerprint_of(
-        kind, {double(opt_.eps_rel), double(opt_.eps_abs), double(opt_.max_columns), tabulate ? 1.0 : 0.0});
-    if constexpr (tabulate) f.push_back(double(detail::planet_ephemeris_revision));
-    return f;
+    return this->fingerprint_of(kind, {double(opt_.eps_rel), double(opt_.eps_abs), double(opt_.max_columns),
+                                       tabulate ? 1.0 : 0.0, double(detail::planet_table_revision)});
   }
 
   /// Advances every particle of the batch (heliocentric) from t0 to t1 in

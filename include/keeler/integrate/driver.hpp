@@ -19,7 +19,6 @@
 #include <keeler/integrate/removal.hpp>
 #include <keeler/systems/planetary_system.hpp>
 
-#include <initializer_list>
 #include <span>
 #include <utility>
 #include <vector>
@@ -53,7 +52,7 @@ class integrator_driver {
 
   /// The fingerprint of a checkpoint (ensemble.hpp): the kind, then the
   /// integrator's own settings, then the system's masses.
-  std::vector<double> fingerprint_of(integrator_kind kind, std::initializer_list<double> settings) const {
+  std::vector<double> fingerprint_of(integrator_kind kind, const std::vector<double>& settings) const {
     std::vector<double> f = {double(int(kind))};
     f.insert(f.end(), settings.begin(), settings.end());
     const auto m = detail::system_masses(system_);

@@ -80,6 +80,7 @@
 #include <keeler/integrate/removal.hpp>
 #include <keeler/integrate/symplectic_corrector.hpp>
 #include <keeler/parallel/thread_pool.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 #include <keeler/systems/planetary_system.hpp>
 
 #include <algorithm>
@@ -358,14 +359,15 @@ class wisdom_holman
   /// What identifies this integrator's setup in a checkpoint (ensemble.hpp):
   /// its kind, its step, whether it carries its planets, the masses, and the
   /// revisions of the Kepler drift's and the map's arithmetic (a run resumed
-  /// with others would not be bitwise the run it continues), and the
-  /// corrector's order if there is one.
+  /// with others would not be bitwise the run it continues), with planets
+  /// from an ephemeris the revision of their tables, and the corrector's
+  /// order if there is one.
   std::vector<double> fingerprint() const {
-    auto f =
-        this->fingerprint_of(kind, {double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision),
-                                    double(detail::wisdom_holman_revision)});
-    if (opt_.corrector != 0) f.push_back(double(opt_.corrector));
-    return f;
+    std::vector<double> settings = {double(opt_.dt), own_planets ? 1.0 : 0.0, double(detail::kepler_drift_revision),
+                                    double(detail::wisdom_holman_revision)};
+    if constexpr (!own_planets) settings.push_back(double(detail::planet_table_revision));
+    if (opt_.corrector != 0) settings.push_back(double(opt_.corrector));
+    return this->fingerprint_of(kind, settings);
   }
 
   /// Advances the heliocentric particles from t0 to t1 in place (removed

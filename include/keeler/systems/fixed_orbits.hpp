@@ -24,7 +24,8 @@
 // r^-3) at every piece (64 pieces at e = 0.123, 256 at 0.5, 2048 at 0.8,
 // 4096 at 0.9; at most max_segments = 2^14, enough for e = 0.95;
 // table_error() says what was reached). The exact samples are computed in
-// long double (see exact_state).
+// long double, from a root of Kepler's equation found in double and refined
+// (see exact_state).
 #pragma once
 
 #include <keeler/core/anomaly.hpp>
@@ -45,6 +46,16 @@
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
+
+namespace detail {
+/// The revision of the planets' tables (fixed orbits, and planet_ephemeris,
+/// whose lone planet is a fixed orbit), part of the checkpoint fingerprint
+/// of an integrator that reads planets from a table: 2 since the exact
+/// samples solve Kepler's equation in double and refine it in long double,
+/// and a lone planet_ephemeris planet is its exact orbit (values differ
+/// from revision 1 by round-off; CHANGELOG.md).
+inline constexpr int planet_table_revision = 2;
+}  // namespace detail
 
 /// A star and planets on fixed Keplerian orbits (heliocentric); a planetary
 /// system that gives the bodies at any time (concept ephemeris).
@@ -179,6 +190,33 @@ class fixed_orbit_planets {
     return std::size_t(seg);
   }
 
+  // sin x and cos x in long double for |x| below a few turns, reduced here
+  // to |r| <= pi/4 by quarter turns: glibc's long double sine and cosine
+  // reduce anything larger by their multi-precision path, which took most of
+  // the table's time. pi/2 = hi + lo with hi its double value, so that k hi
+  // is exact in long double for |k| < 2^11.
+  static void sincos_small_turns(long double x, long double& s, long double& c) {
+    using L = long double;
+    constexpr L hi = L(std::numbers::pi / 2), lo = std::numbers::pi_v<L> / 2 - hi;
+    const L k = L(std::nearbyint(double(x) * (2 / std::numbers::pi)));  // in double: nearbyintl is slow
+    const L r = (x - k * hi) - k * lo;
+    const L sr = std::sin(r), cr = std::cos(r);
+    switch (((long(k) % 4) + 4) % 4) {
+      case 0:
+        s = sr, c = cr;
+        break;
+      case 1:
+        s = cr, c = -sr;
+        break;
+      case 2:
+        s = -sr, c = -cr;
+        break;
+      default:
+        s = -cr, c = sr;
+        break;
+    }
+  }
+
   // The exact state at mean anomaly m (Kepler's equation, bracketed solver):
   // x, y, z, 1/r^3, vx, vy, vz, 0. In long double, with m formed in long
   // double from the piece and u: near periapsis of an eccentric orbit the
@@ -190,8 +228,17 @@ class fixed_orbit_planets {
   static typename detail::piecewise_table<T>::sample exact_state(const orbit& o, long double m) {
     using L = long double;
     const L e = L(o.e), a = L(o.a);
-    const L E = eccentric_from_mean<L>(m, e);
-    const L se = std::sin(E), ce = std::cos(E);
+    // The root in double first, then one Newton step in long double from it:
+    // it squares the error, ~1e-16 to ~1e-32, below long double's epsilon;
+    // sin and cos follow the step to first order (the rest is ~1e-32 too).
+    L E = L(eccentric_from_mean<double>(double(m), double(o.e)));
+    L se, ce;
+    sincos_small_turns(E, se, ce);
+    const L e_minus_sin = std::abs(E) < L(0.5) ? detail::x_minus_sin_x(E) : E - se;
+    const L step = -((L(1) - e) * E + e * e_minus_sin - m) / (L(1) - e * ce);
+    E += step;
+    const L s0 = se;
+    se += ce * step, ce -= s0 * step;
     const L edot = L(o.n) / (L(1) - e * ce);
     const L s = std::sqrt((L(1) - e) * (L(1) + e));
     L r[3], v[3];

@@ -6,10 +6,11 @@
 // of point masses in the barycentric frame,
 //   r_i'' = sum_{k != i} G m_k (r_k - r_i) / |r_k - r_i|^3,
 // with the 8th-order Runge-Kutta-Fehlberg method (Fehlberg 1968; Boost.Odeint's
-// runge_kutta_fehlberg78) at fixed steps. One planet and the star are the
-// two-body problem, solved exactly instead: the planet's heliocentric state
-// at each point is its Kepler orbit about G (M + m) drifted there
-// (core/kepler_drift.hpp), which costs a fraction of the integration. Time is cut into pieces of equal
+// runge_kutta_fehlberg78) at fixed steps. A star with one planet is the
+// two-body problem instead: the ephemeris is then the planet's exact Kepler
+// orbit about G (M + m) (fixed_orbit_planets, one orbit tabulated), known
+// at every time, and nothing is integrated, tabulated in time or extended;
+// the rest of this comment is about two or more planets. Time is cut into pieces of equal
 // length L anchored at the epoch; on each piece the integration steps exactly
 // through the 8 Chebyshev nodes of the piece, where it samples every planet's
 // heliocentric position, velocity and 1/r^3, and through 8 check points
@@ -36,8 +37,8 @@
 #include <keeler/core/detail/lane_select.hpp>
 #include <keeler/core/elements.hpp>
 #include <keeler/core/error.hpp>
-#include <keeler/core/kepler_drift.hpp>
 #include <keeler/systems/detail/piecewise_table.hpp>
+#include <keeler/systems/fixed_orbits.hpp>
 #include <keeler/systems/planetary_system.hpp>
 
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
@@ -49,17 +50,11 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
 KEELER_NAMESPACE_BEGIN
-
-namespace detail {
-/// The revision of the table's arithmetic, part of the checkpoint
-/// fingerprint of an integrator that tabulates nbody_planets: 2 since a
-/// one-planet table comes from the exact two-body orbit (CHANGELOG.md).
-inline constexpr int planet_ephemeris_revision = 2;
-}  // namespace detail
 
 /// Options of planet_ephemeris (see the header).
 template <class T = double>
@@ -102,6 +97,11 @@ class planet_ephemeris {
       tau_ = std::min(tau_, period * std::pow((T(1) - el.e), T(1.5)));
     }
     if (system_.planets() == 0) tau_ = T(1);  // nothing moves; any piece length will do
+    if (system_.planets() == 1) {
+      const auto& p = system_.planet(0);
+      exact_.emplace(system_.gm_star(), std::vector<massive_body<T>>{{p.gm, p.heliocentric}}, system_.epoch());
+      return;
+    }
     for (std::size_t per = opt_.pieces_per_orbit;; per *= 2) {
       build(per, t_begin, t_end);
       if (error_ <= opt_.tolerance || per >= opt_.max_pieces_per_orbit) break;
@@ -112,12 +112,16 @@ class planet_ephemeris {
   T gm_star() const noexcept { return system_.gm_star(); }
   std::size_t planets() const noexcept { return system_.planets(); }
   T planet_gm(std::size_t j) const { return system_.planet_gm(j); }
-  /// Whether [min(t0, t1), max(t0, t1)] lies within the tabulated span.
+  /// Whether [min(t0, t1), max(t0, t1)] lies within the tabulated span
+  /// (one planet: always).
   bool covers(T t0, T t1) const noexcept { return std::min(t0, t1) >= t_begin() && std::max(t0, t1) <= t_end(); }
+  /// Whether this is the exact two-body orbit of a lone planet.
+  bool exact_two_body() const noexcept { return exact_.has_value(); }
 
   /// The bodies at t, heliocentric (star = body 0 at the origin); Hill
   /// radii from each planet's osculating semimajor axis at t.
   void field_at(T t, body_field_storage<T>& out) const {
+    if (exact_) return exact_->field_at(t, out);
     const std::size_t nb = planets() + 1;
     out.position.resize(nb), out.velocity.resize(nb), out.gm.resize(nb), out.hill.resize(nb);
     out.position[0] = out.velocity[0] = vec3<T>::Zero();
@@ -140,6 +144,7 @@ class planet_ephemeris {
   /// Planet j's position and 1/r^3 at n times t[l], eight at a time.
   void planet_positions(std::size_t j, std::size_t n, const T* __restrict t, T* __restrict x, T* __restrict y,
                         T* __restrict z, T* __restrict inv_r3) const {
+    if (exact_) return exact_->planet_positions(j, n, t, x, y, z, inv_r3);
     constexpr std::size_t B = 8;
     std::int32_t piece[B];
     T u[B];
@@ -154,14 +159,18 @@ class planet_ephemeris {
     }
   }
 
-  // ---- the table ----
-  T t_begin() const noexcept { return system_.epoch() + T(k_min_) * length_; }
-  T t_end() const noexcept { return system_.epoch() + T(k_max_) * length_; }
+  // ---- the table (one planet: none; its orbit's table is fixed_orbit_planets') ----
+  T t_begin() const noexcept {
+    return exact_ ? -std::numeric_limits<T>::infinity() : system_.epoch() + T(k_min_) * length_;
+  }
+  T t_end() const noexcept {
+    return exact_ ? std::numeric_limits<T>::infinity() : system_.epoch() + T(k_max_) * length_;
+  }
   T piece_length() const noexcept { return length_; }
   std::size_t pieces() const noexcept { return std::size_t(k_max_ - k_min_); }
   /// The table's largest relative difference from the integration at the
   /// check points between its nodes.
-  T table_error() const noexcept { return error_; }
+  T table_error() const noexcept { return exact_ ? exact_->table_error(0) : error_; }
   /// The integration's step bound (yr).
   T max_step() const noexcept { return tau_ / T(opt_.steps_per_orbit); }
   const nbody_planets<T>& initial() const noexcept { return system_; }
@@ -176,6 +185,7 @@ class planet_ephemeris {
   void extend(T t0, T t1) {
     detail::require_finite("planet_ephemeris::extend", "t0", t0);
     detail::require_finite("planet_ephemeris::extend", "t1", t1);
+    if (exact_) return;  // known at every time
     const long lo = piece_index_floor(std::min(t0, t1)), hi = piece_index_ceil(std::max(t0, t1));
     const long count = std::max(hi, k_max_) - std::min(lo, k_min_);
     detail::require(count < 2147483647L, "planet_ephemeris::extend", "pieces", double(count),
@@ -291,20 +301,6 @@ class planet_ephemeris {
                                 detail::format_value(end.t) + " (a close encounter of planets?)");
   }
 
-  // The star and one planet: the relative orbit `from` drifted exactly by
-  // `gap` about G (M + m), into the barycentric state y (the barycentre at
-  // rest at the origin).
-  void two_body_state(cartesian_state<T> rel, T gap, T t_to, state& y) const {
-    const T m0 = gm_[0], m1 = gm_[1], total = m0 + m1;
-    if (!kepler_drift(rel, gap, total).ok())
-      throw numerical_failure("planet_ephemeris: the two-body Kepler drift did not converge at t = " +
-                              detail::format_value(t_to));
-    for (int q = 0; q < 3; ++q) {
-      y[q] = -(m1 / total) * rel.r[q], y[3 + q] = (m0 / total) * rel.r[q];
-      y[6 + q] = -(m1 / total) * rel.v[q], y[9 + q] = (m0 / total) * rel.v[q];
-    }
-  }
-
   // Piece k, integrated from `end` (at its start if dir = +1, at its end if
   // dir = -1) through its nodes and check points to its other end; appended
   // to each planet's table in `into`.
@@ -323,21 +319,8 @@ class planet_ephemeris {
     std::vector<std::pair<T, std::vector<typename table_t::sample>>> at_checks;
     std::vector<typename table_t::sample> s;
     T u_now = dir > 0 ? T(-1) : T(1);  // where the integration stands in the piece
-    // Two bodies: the piece's points by exact drifts from its first end,
-    // itself drifted from the epoch (repeated drifts would add up their
-    // round-off; drifts within the piece keep each point at its node).
-    const bool two_body = planets() == 1;
-    const T u_first = u_now;
-    cartesian_state<T> first = two_body ? system_.planet(0).heliocentric : cartesian_state<T>{};
-    if (two_body && !kepler_drift(first, T(k + (dir > 0 ? 0 : 1)) * length_, gm_[0] + gm_[1]).ok())
-      throw numerical_failure("planet_ephemeris: the two-body Kepler drift did not converge at piece " +
-                              std::to_string(k));
     for (const point& p : pts) {
-      const T t_point = ta + (p.u + T(1)) * T(0.5) * length_;
-      if (two_body)
-        two_body_state(first, (p.u - u_first) * T(0.5) * length_, t_point, end.y), end.t = t_point;
-      else
-        advance(end, (p.u - u_now) * T(0.5) * length_, t_point);
+      advance(end, (p.u - u_now) * T(0.5) * length_, ta + (p.u + T(1)) * T(0.5) * length_);
       u_now = p.u;
       sample(end.y, s);
       if (p.node >= 0)
@@ -379,8 +362,9 @@ class planet_ephemeris {
   T tau_ = T(1), length_ = T(1), error_ = T(0);
   long k_min_ = 0, k_max_ = 0;  // pieces k_min .. k_max - 1
   integration_end forward_, backward_;
-  std::vector<table_t> tables_;  // per planet, pieces in time order
-  stepper rk_;                   // its scratch states are kept between steps
+  std::vector<table_t> tables_;                  // per planet, pieces in time order
+  stepper rk_;                                   // its scratch states are kept between steps
+  std::optional<fixed_orbit_planets<T>> exact_;  // one planet: its exact orbit
 };
 
 KEELER_NAMESPACE_END
