@@ -149,9 +149,10 @@ def main():
     print("\n".join(wh_error_tables(sec("wh_error"))))
     print("\n## Bulirsch–Stoer: radiation pressure and Poynting–Robertson drag\n")
     print("β = 0.1, 10^4 yr; final position errors per grain against Bulirsch–Stoer at eps = 10^-14. REBOUND "
-          "integrates its planet with the grains; keeler either reads it from its fixed orbit or, with "
-          "`nbody_planets`, integrates it (the one-planet problem is solved exactly) and tabulates it, inside "
-          "the timing. Among 1000 grains a few pass near the planet; their chaos sets the worst grain's error.")
+          "integrates its planet with the grains; keeler either reads it from its fixed orbit or takes "
+          "`nbody_planets`, whose lone planet is the exact two-body orbit (more planets would be integrated and "
+          "tabulated); either is made inside the timing. Among 1000 grains a few pass near the planet; their chaos "
+          "sets the worst grain's error, and the reference's own error bounds what can be measured for them.")
     print("\n".join(bs_tables(sec("bs"))))
 
 
