@@ -168,6 +168,32 @@ TEST_CASE("correctors with planets from an ephemeris and with radiation pressure
   CHECK(rate(r3, r3f) == Approx(4).margin(0.3));
 }
 
+TEST_CASE("correctors backward in time: the same orders, both frames", "[symplectic_corrector]") {
+  // From the reference's end state at t = 10 yr back to t = 0: the steps,
+  // the corrector's drifts and kicks and (heliocentric) the ephemeris' times
+  // all change sign; the error against the start must fall as dt^4 (order
+  // 3) and dt^6 (order 5).
+  const double mu = 1e-6;
+  const auto start = exterior_particles(), end = reference(mu);
+  auto planet_at_end = planet(mu);
+  REQUIRE(keeler::kepler_drift(planet_at_end.heliocentric, span, G * (1 + mu)).ok());
+  auto back = [&](const auto& system, unsigned order, int steps) {
+    auto p = end;
+    keeler::wisdom_holman wh(system, {.dt = span / steps, .corrector = order});
+    wh.integrate(p, span, 0);
+    return worst_error(p, start);
+  };
+  const keeler::nbody_planets<> own(G, {planet_at_end}, span);
+  const keeler::fixed_orbit_planets<> fixed(G, {planet(mu)});
+  const double o3 = back(own, 3, 200), o3f = back(own, 3, 400), o5 = back(own, 5, 200), o5f = back(own, 5, 400);
+  const double h3 = back(fixed, 3, 200), h3f = back(fixed, 3, 400);
+  INFO("backward: order 3 " << o3 << " / " << o3f << ", order 5 " << o5 << " / " << o5f << ", heliocentric order 3 "
+                            << h3 << " / " << h3f);
+  CHECK(rate(o3, o3f) == Approx(4).margin(0.3));
+  CHECK(rate(o5, o5f) == Approx(6).margin(0.7));
+  CHECK(rate(h3, h3f) == Approx(4).margin(0.3));
+}
+
 TEST_CASE("correctors: observations, threads and the planets' own correction", "[symplectic_corrector]") {
   const double mu = 1e-3, dt = span / 400;
   const keeler::nbody_planets<> system(G, {planet(mu)});
