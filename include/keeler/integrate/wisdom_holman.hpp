@@ -740,18 +740,16 @@ struct wisdom_holman<System, Force, Removal>::run {
     const auto open_chunk = [&](std::size_t c) {
       fill_chunk(c, rs0, vs0);
       auto& ch = chunks[c];
+      // The observations at t0 see the state as given (before a corrector's
+      // way in; without one, f0 is the field at t0).
+      const auto fs = start.view(t0);
+      wh.step_end_accelerations(fs, ch, false);
+      for (std::size_t o = 0; o < at0.list.size(); ++o)
+        observe_chunk(fs, ch, T(0), *at0.list[o], at0.ghost[o], at0.snaps[o][c]);
       if (corrector != 0) {
-        for (std::size_t o = 0; o < at0.list.size(); ++o) {  // the state as given, before the way in
-          const auto fs = start.view(t0);
-          wh.step_end_accelerations(fs, ch, false);
-          observe_chunk(fs, ch, T(0), *at0.list[o], at0.ghost[o], at0.snaps[o][c]);
-        }
         follow(entry, ch);
+        wh.step_end_accelerations(f0, ch, false);
       }
-      wh.step_end_accelerations(f0, ch, false);
-      if (corrector == 0)
-        for (std::size_t o = 0; o < at0.list.size(); ++o)
-          observe_chunk(f0, ch, T(0), *at0.list[o], at0.ghost[o], at0.snaps[o][c]);
       wh.kick_in_place(f0, ch, h1 / T(2));
     };
     // Segments: the planets first, then the chunks; after the last step,
